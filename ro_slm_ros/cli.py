@@ -1,0 +1,104 @@
+"""The ``roslm`` command: check programs and run the demo (more subcommands join here)."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from . import config
+
+SAMPLE_INSTRUCTION = "Turn to face the local east, then fly 4 meters left in the drone's body frame."
+
+
+def check(args: argparse.Namespace) -> int:
+    from .mission import MissionRunner, Rejected
+    from .vehicles import VehicleState
+    from .vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
+
+    params = config.load_params(args.params)
+    start = VehicleState.from_pose(*args.start) if args.start else BENCHMARK_START
+    runner = MissionRunner(SimulatedVehicle(start), config.safety_limits(params), config.execution_limits(params))
+    try:
+        plan = runner.preflight(Path(args.file).read_text())
+    except Rejected as err:
+        print(f"REJECTED: {err}")
+        return 1
+    print(f"ACCEPTED: {len(plan.actions)} actions, {plan.path_length_m:.1f} m, {plan.duration_s:.1f} s")
+    for number, action in enumerate(plan.actions, start=1):
+        dx, dy, dz, dyaw = action
+        print(f"  {number:2d}. dx={dx:+.2f} dy={dy:+.2f} dz={dz:+.2f} m  dyaw={dyaw:+.1f} deg")
+    return 0
+
+
+def demo(args: argparse.Namespace) -> int:
+    """roslm_sim_vehicle + roslm_node with the shipped model, in one process, on one instruction."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from std_msgs.msg import String
+
+    from .node import TERMINAL_STATES, RoslmNode
+    from .sim_vehicle_node import SimVehicleNode
+
+    rclpy.init()
+    executor = SingleThreadedExecutor()
+    sim = SimVehicleNode()
+    node = RoslmNode(parameter_overrides=[])
+    client = rclpy.create_node("roslm_demo_client")
+    statuses: list[dict] = []
+    client.create_subscription(String, "roslm/code", lambda m: print(f"--- code ---\n{m.data}\n------------"), 10)
+    client.create_subscription(String, "roslm/status", lambda m: statuses.append(json.loads(m.data)), 50)
+    instructions = client.create_publisher(String, "roslm/instruction", 10)
+    for each in (sim, node, client):
+        executor.add_node(each)
+    try:
+        deadline = time.monotonic() + 5.0
+        while instructions.get_subscription_count() == 0 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        print(f"instruction: {args.instruction}")
+        instructions.publish(String(data=args.instruction))
+        deadline = time.monotonic() + args.timeout
+        shown = 0
+        while time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+            for status in statuses[shown:]:
+                print(f"status: {status['state']}: {status['detail']}")
+            shown = len(statuses)
+            if statuses and statuses[-1]["state"] in TERMINAL_STATES:
+                final = statuses[-1]
+                print("timings:", json.dumps(final["timings"]))
+                for number, action in enumerate(final.get("actions", []), start=1):
+                    print(f"flown action {number}: [dx, dy, dz, dyaw] = {action}")
+                x, y, z, yaw = sim.state().pose
+                print(f"vehicle now at x={x:.2f} y={y:.2f} z={z:.2f} yaw={yaw:.1f}")
+                return 0 if final["state"] == "done" else 1
+        print("timed out waiting for a terminal status")
+        return 1
+    finally:
+        for each in (client, node, sim):
+            each.destroy_node()
+        rclpy.try_shutdown()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="roslm", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    check_cmd = commands.add_parser("check", help="validate a program and print its planned actions")
+    check_cmd.add_argument("file")
+    check_cmd.add_argument("--params", type=Path, help="ROS params file (default: the shipped config/roslm.yaml)")
+    check_cmd.add_argument("--start", type=float, nargs=4, metavar=("X", "Y", "Z", "YAW"),
+                           help="start pose, world NED (default: hovering at [0, 0, -10], yaw 0)")
+    check_cmd.set_defaults(run=check)
+
+    demo_cmd = commands.add_parser("demo", help="fly one instruction through roslm_node on the simulated vehicle")
+    demo_cmd.add_argument("--instruction", default=SAMPLE_INSTRUCTION)
+    demo_cmd.add_argument("--timeout", type=float, default=120.0)
+    demo_cmd.set_defaults(run=demo)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = build_parser().parse_args(argv)
+    sys.exit(args.run(args))

@@ -1,0 +1,186 @@
+"""Parameters: one table shared by ``roslm_node``, the CLI and ``config/roslm.yaml``.
+
+Every parameter is declared from ``PARAMETERS`` (with its description) by the node, and the same
+table gives the CLI its defaults when it reads the params file without ROS.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .executor import ExecutionLimits
+from .preflight import SafetyLimits
+from .vehicles import Tolerance
+
+PACKAGE = "ro_slm_ros"
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    name: str
+    default: Any
+    description: str
+    choices: tuple[str, ...] = ()
+
+
+PARAMETERS: tuple[ParamSpec, ...] = (
+    ParamSpec("model.path", "", "GGUF model file; empty means the model that models/default.yaml names"),
+    ParamSpec("model.lora_path", "", "GGUF LoRA adapter; empty means none, or models/default.yaml's when model.path is empty"),
+    ParamSpec("model.prompt_style", "", "system prompt: 'gsce' (long, for untuned models) or 'compact' (the fine-tuned format); empty means models/default.yaml's", ("", "gsce", "compact")),
+    ParamSpec("model.n_threads", 2, "CPU threads for llama.cpp"),
+    ParamSpec("model.n_ctx", 2048, "context window in tokens"),
+    ParamSpec("model.temperature", 0.0, "sampling temperature; 0 is greedy"),
+    ParamSpec("model.max_tokens", 384, "most tokens generated per program"),
+    ParamSpec("model.seed", 0, "sampling seed"),
+    ParamSpec("vehicle.backend", "sim", "'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot", ("sim", "mavlink")),
+    ParamSpec("vehicle.sim_prefix", "/roslm_sim", "topic and service prefix of the roslm_sim_vehicle node"),
+    ParamSpec("vehicle.mavlink_url", "udpin:127.0.0.1:14540", "pymavlink connection: udp:, udpin:, udpout:, tcp: or a serial device[,baud]"),
+    ParamSpec("vehicle.connect_timeout_s", 10.0, "seconds to wait for the first pose or heartbeat"),
+    ParamSpec("vehicle.position_tolerance_m", 0.3, "a setpoint counts as reached within this distance"),
+    ParamSpec("vehicle.yaw_tolerance_deg", 3.0, "a heading counts as reached within this angle"),
+    ParamSpec("vehicle.skill_timeout_margin_s", 10.0, "seconds added to a skill's expected duration before it times out"),
+    ParamSpec("safety.min_altitude_m", 1.0, "lowest altitude above home that a fly_to or take-off may end at"),
+    ParamSpec("safety.max_altitude_m", 30.0, "highest altitude above home"),
+    ParamSpec("safety.geofence", "radius", "'radius' (a circle around home) or 'box'", ("radius", "box")),
+    ParamSpec("safety.geofence_radius_m", 50.0, "horizontal distance from home that the path may not exceed"),
+    ParamSpec("safety.geofence_box", [-50.0, 50.0, -50.0, 50.0], "[x_min, x_max, y_min, y_max] in world NED metres, used when safety.geofence is 'box'"),
+    ParamSpec("safety.max_path_length_m", 300.0, "longest planned path"),
+    ParamSpec("safety.max_actions", 40, "most actions (skill calls that move the vehicle) in one program"),
+    ParamSpec("safety.deviation_tolerance_m", 1.0, "abort when a reached position is this far from the plan"),
+    ParamSpec("safety.deviation_tolerance_deg", 10.0, "abort when a reached heading is this far from the plan"),
+    ParamSpec("safety.on_abort", "hold", "after an abort or failure: 'hold' the position or 'land'", ("hold", "land")),
+    ParamSpec("executor.max_statements", 10000, "most statements one program may execute"),
+    ParamSpec("executor.max_skill_calls", 200, "most skill calls one program may make"),
+    ParamSpec("executor.max_loop_iterations", 1000, "largest range() a program may use"),
+    ParamSpec("executor.max_wall_time_s", 2.0, "seconds of interpretation, excluding the time the vehicle takes to move"),
+    ParamSpec("queue_size", 4, "instructions and programs that may wait; more are rejected"),
+    ParamSpec("audit_log", "~/.ros/roslm/audit.jsonl", "JSONL audit log; empty disables it"),
+)
+DEFAULTS: dict[str, Any] = {spec.name: spec.default for spec in PARAMETERS}
+
+
+def share_dir() -> Path:
+    """The package's share directory: the source tree, or the ament install when installed."""
+    source_root = Path(__file__).resolve().parent.parent
+    if (source_root / "package.xml").exists():
+        return source_root
+    from ament_index_python.packages import get_package_share_directory
+    return Path(get_package_share_directory(PACKAGE))
+
+
+def default_params_file() -> Path:
+    return share_dir() / "config" / "roslm.yaml"
+
+
+def load_params(path: Path | None = None, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Read a ROS params file (``/**: ros__parameters:``) into a flat dict over the defaults."""
+    path = path or default_params_file()
+    document = yaml.safe_load(Path(path).read_text()) or {}
+    flat: dict[str, Any] = {}
+    for node_block in document.values():
+        _flatten(node_block.get("ros__parameters", {}), "", flat)
+    params = dict(DEFAULTS)
+    for name, value in {**flat, **(overrides or {})}.items():
+        if name not in DEFAULTS:
+            raise ValueError(f"unknown parameter '{name}' in {path}")
+        params[name] = value
+    validate(params)
+    return params
+
+
+def render_params_yaml() -> str:
+    """The shipped ``config/roslm.yaml``: every parameter, its default and its description."""
+    lines = ["# roslm_node parameters. Generated by `python -m ro_slm_ros.config`; every key is declared",
+             "# by the node, and an unknown key is an error.", "/**:", "  ros__parameters:"]
+    for spec in PARAMETERS:
+        lines.append(f"    # {spec.description}")
+        lines.append(f"    {spec.name}: {json.dumps(spec.default)}")
+    return "\n".join(lines) + "\n"
+
+
+def _flatten(tree: dict[str, Any], prefix: str, into: dict[str, Any]) -> None:
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            _flatten(value, name + ".", into)
+        else:
+            into[name] = value
+
+
+def validate(params: dict[str, Any]) -> None:
+    for spec in PARAMETERS:
+        if spec.choices and params[spec.name] not in spec.choices:
+            raise ValueError(f"{spec.name} must be one of {spec.choices}, got {params[spec.name]!r}")
+
+
+def safety_limits(params: dict[str, Any]) -> SafetyLimits:
+    box = tuple(float(v) for v in params["safety.geofence_box"])
+    if len(box) != 4:
+        raise ValueError("safety.geofence_box needs 4 numbers: x_min, x_max, y_min, y_max")
+    return SafetyLimits(
+        min_altitude_m=float(params["safety.min_altitude_m"]),
+        max_altitude_m=float(params["safety.max_altitude_m"]),
+        geofence_radius_m=float(params["safety.geofence_radius_m"]),
+        geofence_box=box if params["safety.geofence"] == "box" else None,
+        max_path_length_m=float(params["safety.max_path_length_m"]),
+        max_actions=int(params["safety.max_actions"]),
+    )
+
+
+def execution_limits(params: dict[str, Any]) -> ExecutionLimits:
+    return ExecutionLimits(
+        max_statements=int(params["executor.max_statements"]),
+        max_skill_calls=int(params["executor.max_skill_calls"]),
+        max_loop_iterations=int(params["executor.max_loop_iterations"]),
+        max_wall_time_s=float(params["executor.max_wall_time_s"]),
+    )
+
+
+def vehicle_tolerance(params: dict[str, Any]) -> Tolerance:
+    return Tolerance(float(params["vehicle.position_tolerance_m"]), float(params["vehicle.yaw_tolerance_deg"]))
+
+
+def deviation_tolerance(params: dict[str, Any]) -> Tolerance:
+    return Tolerance(float(params["safety.deviation_tolerance_m"]), float(params["safety.deviation_tolerance_deg"]))
+
+
+@dataclass(frozen=True)
+class ModelChoice:
+    path: Path
+    lora_path: Path | None
+    prompt_style: str
+
+
+def resolve_model_file(reference: str) -> Path:
+    """A path, or ``pip:<package>/<file>`` for a model shipped inside an installed Python package."""
+    if reference.startswith("pip:"):
+        package, _, filename = reference[4:].partition("/")
+        spec = importlib.util.find_spec(package)
+        if spec is None or not spec.submodule_search_locations:
+            raise FileNotFoundError(f"Python package '{package}' is not installed (needed for {reference})")
+        return Path(list(spec.submodule_search_locations)[0]) / filename
+    path = Path(reference).expanduser()
+    return path if path.is_absolute() else share_dir() / path
+
+
+def model_choice(params: dict[str, Any]) -> ModelChoice:
+    """The model to load: the parameters, or the shipped ``models/default.yaml`` when model.path is empty."""
+    if params["model.path"]:
+        lora = params["model.lora_path"]
+        return ModelChoice(resolve_model_file(params["model.path"]),
+                           resolve_model_file(lora) if lora else None,
+                           params["model.prompt_style"] or "gsce")
+    shipped = yaml.safe_load((share_dir() / "models" / "default.yaml").read_text())
+    lora = params["model.lora_path"] or shipped.get("lora")
+    return ModelChoice(resolve_model_file(shipped["base"]),
+                       resolve_model_file(lora) if lora else None,
+                       params["model.prompt_style"] or shipped["prompt_style"])
+
+
+if __name__ == "__main__":
+    print(render_params_yaml(), end="")

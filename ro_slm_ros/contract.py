@@ -1,0 +1,124 @@
+"""The skill contract: the one definition of the robot API that programs are written against.
+
+Everything that names a skill derives from ``SKILLS``: the system prompt, the executor whitelist,
+the kinematic simulator, the ROS and MAVLink backends and the README's API section (checked by
+``test/test_contract.py``).
+
+Frames and units
+----------------
+* World frame: local NED (x north, y east, z down), metres, origin at home on the ground.
+* Body frame: x forward, y right, z up, metres. ``body_to_world`` converts a body offset.
+* Yaw: degrees in [0, 360), 0 = north, positive clockwise seen from above.
+* A state transition is ``[dx, dy, dz, dyaw]``: NED metres and degrees wrapped to (-180, 180].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+FLY_SPEED_M_S = 2.0
+YAW_RATE_DEG_S = 45.0
+VERTICAL_SPEED_M_S = 1.0
+TAKEOFF_ALTITUDE_M = 3.0
+GROUND_Z_M = 0.0
+AIRBORNE_MIN_ALTITUDE_M = 0.2
+
+TAKEOFF_WHILE_AIRBORNE = (
+    "If the vehicle is already airborne, aw.takeoff() does nothing: it holds the current pose and "
+    "records no action. The benchmark's recorded 1.5 m AirSim take-off climb is therefore not an "
+    "expected action in this project's suites."
+)
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    kind: str  # "vector3" or "number"
+    unit: str
+
+
+@dataclass(frozen=True)
+class Skill:
+    name: str
+    params: tuple[Param, ...]
+    returns: str
+    moves: bool
+    summary: str
+
+    @property
+    def signature(self) -> str:
+        return f"aw.{self.name}({', '.join(p.name for p in self.params)})"
+
+
+SKILLS: dict[str, Skill] = {
+    skill.name: skill
+    for skill in (
+        Skill("takeoff", (), "None", True,
+              f"Arm and climb vertically {TAKEOFF_ALTITUDE_M:g} m from the ground. "
+              "Does nothing if already airborne."),
+        Skill("land", (), "None", True,
+              f"Descend vertically at {VERTICAL_SPEED_M_S:g} m/s and land below the current position."),
+        Skill("fly_to", (Param("point", "vector3", "m, world NED"),), "None", True,
+              f"Fly in a straight line to the absolute world NED point [x, y, z] at "
+              f"{FLY_SPEED_M_S:g} m/s, keeping the heading. z is down: z = -10 is 10 m above home."),
+        Skill("get_yaw", (), "float, degrees in [0, 360)", False,
+              "Current heading: 0 = north, 90 = east, clockwise positive."),
+        Skill("set_yaw", (Param("deg", "number", "degrees, absolute"),), "None", True,
+              f"Turn in place to the absolute heading deg, the short way round, at "
+              f"{YAW_RATE_DEG_S:g} deg/s."),
+        Skill("get_drone_position", (), "list [x, y, z], m, world NED", False,
+              "Current position in the world NED frame."),
+    )
+}
+MOTION_SKILLS = frozenset(name for name, skill in SKILLS.items() if skill.moves)
+
+
+def wrap_heading(deg: float) -> float:
+    """Heading in [0, 360)."""
+    heading = math.fmod(deg, 360.0)
+    if heading < 0:
+        heading += 360.0
+    return 0.0 if heading >= 360.0 else heading
+
+
+def wrap_delta(deg: float) -> float:
+    """Angle difference in (-180, 180]."""
+    delta = math.fmod(deg, 360.0)
+    if delta <= -180.0:
+        delta += 360.0
+    elif delta > 180.0:
+        delta -= 360.0
+    return delta
+
+
+def body_to_world(offset_frd_up: tuple[float, float, float], yaw_deg: float) -> tuple[float, float, float]:
+    """Body offset (forward, right, up) at heading yaw_deg -> world NED offset (dx, dy, dz)."""
+    forward, right, up = offset_frd_up
+    yaw = math.radians(yaw_deg)
+    return (forward * math.cos(yaw) - right * math.sin(yaw),
+            forward * math.sin(yaw) + right * math.cos(yaw),
+            -up)
+
+
+def transition(before: tuple[float, float, float, float], after: tuple[float, float, float, float]) -> list[float]:
+    """[dx, dy, dz, dyaw] between two (x, y, z, yaw) states."""
+    return [after[0] - before[0], after[1] - before[1], after[2] - before[2],
+            wrap_delta(after[3] - before[3])]
+
+
+def api_reference_markdown() -> str:
+    """The skill table used by the system prompt and the README's API section."""
+    lines = ["| call | returns | what it does |", "|---|---|---|"]
+    lines += [f"| `{s.signature}` | {s.returns} | {s.summary} |" for s in SKILLS.values()]
+    return "\n".join(lines)
+
+
+def frame_rules() -> str:
+    return (
+        "World frame: NED. x points north, y points east, z points down, in metres. "
+        "Body frame: x forward, y right, z up. "
+        "Yaw is in degrees: 0 = north, 90 = east, 180 = south, 270 = west; clockwise is positive. "
+        "To move by a body offset (forward f, right r, up u) at heading yaw: "
+        "dx = f*cos(yaw) - r*sin(yaw), dy = f*sin(yaw) + r*cos(yaw), dz = -u. "
+        "'Up' in the world frame is negative z."
+    )

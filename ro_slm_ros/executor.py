@@ -1,0 +1,507 @@
+"""Restricted executor for model-written programs.
+
+Programs are parsed with ``ast`` and checked against a whitelist: any node type without an entry in
+``_ALLOWED_NODES`` is rejected, so new Python syntax is never trusted by accident. Accepted programs
+are then *interpreted* node by node (never ``exec``), which lets every statement, loop trip, skill
+call and second of compute be counted and bounded.
+"""
+from __future__ import annotations
+
+import ast
+import math
+import re
+import threading
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from .contract import SKILLS
+
+
+class ProgramRejected(Exception):
+    """The program is not in the accepted language (static check)."""
+
+    def __init__(self, message: str, node: ast.AST | None = None):
+        self.line = getattr(node, "lineno", None)
+        self.col = getattr(node, "col_offset", None)
+        where = f"line {self.line}, col {self.col}: " if self.line is not None else ""
+        super().__init__(where + message)
+
+
+class ProgramError(Exception):
+    """The program failed while running: a bad value, a limit, a skill error."""
+
+    def __init__(self, message: str, node: ast.AST | None = None):
+        self.line = getattr(node, "lineno", None)
+        where = f"line {self.line}: " if self.line is not None else ""
+        super().__init__(where + message)
+
+
+class ProgramAborted(Exception):
+    """The run was cancelled from outside (operator abort)."""
+
+
+class SkillError(Exception):
+    """A vehicle backend could not carry out a skill (raised by backends)."""
+
+
+@dataclass(frozen=True)
+class ExecutionLimits:
+    max_statements: int = 10_000
+    max_skill_calls: int = 200
+    max_loop_iterations: int = 1_000
+    # Time spent interpreting, excluding the time the vehicle takes to carry out skills.
+    max_wall_time_s: float = 2.0
+    max_source_chars: int = 20_000
+
+
+MATH_FUNCTIONS = frozenset({
+    "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "radians", "degrees",
+    "hypot", "floor", "ceil", "fabs", "copysign", "isclose", "fmod",
+})
+MATH_CONSTANTS = frozenset({"pi", "e", "tau"})
+
+
+def _number_args(fn: Callable[..., Any]) -> Callable[..., Any]:
+    def checked(*args: Any) -> Any:
+        for arg in args:
+            _require_number(arg)
+        return fn(*args)
+    return checked
+
+
+BUILTINS: dict[str, Callable[..., Any]] = {
+    "abs": _number_args(abs),
+    "round": _number_args(round),
+    "int": _number_args(int),
+    "float": _number_args(float),
+    "min": min,
+    "max": max,
+    "len": len,
+    "range": range,
+    "print": None,  # handled by the interpreter: output goes to ProgramRun.output
+}
+RESERVED_NAMES = frozenset({"aw", "math", *BUILTINS, "True", "False", "None"})
+
+_ALLOWED_NODES: frozenset[type] = frozenset({
+    ast.Module, ast.Expr, ast.Assign, ast.AugAssign, ast.For, ast.If, ast.Pass, ast.Break,
+    ast.Continue, ast.Import, ast.alias,
+    ast.Constant, ast.Name, ast.Load, ast.Store, ast.List, ast.Tuple, ast.Subscript,
+    ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare, ast.IfExp, ast.Call, ast.Attribute,
+    ast.JoinedStr, ast.FormattedValue,
+    ast.Add, ast.Sub, ast.Mult, ast.Div, ast.FloorDiv, ast.Mod, ast.Pow,
+    ast.USub, ast.UAdd, ast.Not, ast.And, ast.Or,
+    ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE,
+})
+_FORMAT_SPEC = re.compile(r"^[<>^]?\d{0,2}(\.\d{1,2})?[fdeg%]?$")
+_FENCE = re.compile(r"```[ \t]*([A-Za-z0-9_+-]*)[ \t]*\n(.*?)(?:```|\Z)", re.DOTALL)
+_MAX_NUMBER = 1e9
+
+
+def strip_code_fences(text: str) -> str:
+    """Return the code of the first fenced block (preferring python), or the text itself."""
+    blocks = _FENCE.findall(text)
+    if not blocks:
+        return text.strip()
+    for lang, body in blocks:
+        if lang.lower() in ("python", "py", "python3"):
+            return body.strip()
+    return blocks[0][1].strip()
+
+
+def _name_node_error(name: str) -> str | None:
+    if name.startswith("_"):
+        return f"name '{name}' is not allowed (leading underscore)"
+    return None
+
+
+def _check_node(node: ast.AST) -> None:
+    if type(node) not in _ALLOWED_NODES:
+        raise ProgramRejected(f"{type(node).__name__} is not allowed", node)
+    if isinstance(node, ast.Import):
+        if [a.name for a in node.names] != ["math"] or node.names[0].asname:
+            raise ProgramRejected("only 'import math' is allowed", node)
+    elif isinstance(node, ast.Name):
+        problem = _name_node_error(node.id)
+        if problem:
+            raise ProgramRejected(problem, node)
+        if isinstance(node.ctx, ast.Store) and node.id in RESERVED_NAMES:
+            raise ProgramRejected(f"cannot assign to '{node.id}'", node)
+    elif isinstance(node, ast.Attribute):
+        _check_attribute(node)
+    elif isinstance(node, ast.Call):
+        _check_call(node)
+    elif isinstance(node, ast.Constant):
+        if not isinstance(node.value, (int, float, str, bool, type(None))):
+            raise ProgramRejected(f"constant of type {type(node.value).__name__} is not allowed", node)
+    elif isinstance(node, ast.For):
+        if node.orelse:
+            raise ProgramRejected("for/else is not allowed", node)
+        if not (isinstance(node.iter, ast.Call) and isinstance(node.iter.func, ast.Name)
+                and node.iter.func.id == "range"):
+            raise ProgramRejected("for loops must iterate over range(...)", node.iter)
+        if not isinstance(node.target, ast.Name):
+            raise ProgramRejected("a for loop variable must be a plain name", node.target)
+    elif isinstance(node, (ast.Assign, ast.AugAssign)):
+        targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+        for target in targets:
+            _check_target(target)
+    elif isinstance(node, ast.FormattedValue):
+        spec = node.format_spec
+        if spec is not None and not (
+                isinstance(spec, ast.JoinedStr) and len(spec.values) == 1
+                and isinstance(spec.values[0], ast.Constant)
+                and _FORMAT_SPEC.match(str(spec.values[0].value))):
+            raise ProgramRejected("only simple format specs such as ':.2f' are allowed", node)
+
+
+def _check_target(target: ast.AST) -> None:
+    if isinstance(target, ast.Name):
+        return
+    if isinstance(target, (ast.Tuple, ast.List)):
+        for element in target.elts:
+            if not isinstance(element, ast.Name):
+                raise ProgramRejected("unpacking targets must be plain names", element)
+        return
+    if isinstance(target, ast.Subscript) and isinstance(target.value, ast.Name):
+        return
+    raise ProgramRejected(f"cannot assign to {type(target).__name__}", target)
+
+
+def _check_attribute(node: ast.Attribute) -> None:
+    if not isinstance(node.value, ast.Name) or node.value.id not in ("aw", "math"):
+        raise ProgramRejected("attribute access is only allowed on 'aw' and 'math'", node)
+    owner, attr = node.value.id, node.attr
+    if owner == "aw" and attr not in SKILLS:
+        raise ProgramRejected(f"aw.{attr} is not a skill; skills are: {', '.join(SKILLS)}", node)
+    if owner == "math" and attr not in MATH_FUNCTIONS | MATH_CONSTANTS:
+        raise ProgramRejected(f"math.{attr} is not allowed", node)
+
+
+def _check_call(node: ast.Call) -> None:
+    if node.keywords:
+        raise ProgramRejected("keyword arguments are not allowed", node)
+    if any(isinstance(arg, ast.Starred) for arg in node.args):
+        raise ProgramRejected("starred arguments are not allowed", node)
+    func = node.func
+    if isinstance(func, ast.Name):
+        if func.id not in BUILTINS:
+            raise ProgramRejected(f"call to '{func.id}' is not allowed", node)
+        return
+    if isinstance(func, ast.Attribute) and isinstance(func.value, ast.Name):
+        if func.value.id == "aw":
+            skill = SKILLS.get(func.attr)
+            if skill and len(node.args) != len(skill.params):
+                raise ProgramRejected(
+                    f"{skill.signature} takes {len(skill.params)} argument(s), got {len(node.args)}", node)
+            return
+        if func.value.id == "math":
+            if func.attr in MATH_CONSTANTS:
+                raise ProgramRejected(f"math.{func.attr} is not callable", node)
+            return
+    raise ProgramRejected("only aw.*, math.* and whitelisted builtins can be called", node)
+
+
+def parse_program(source: str, limits: ExecutionLimits = ExecutionLimits()) -> ast.Module:
+    """Parse and whitelist-check a program (markdown fences are stripped first)."""
+    code = strip_code_fences(source)
+    if len(code) > limits.max_source_chars:
+        raise ProgramRejected(f"program is longer than {limits.max_source_chars} characters")
+    if not code:
+        raise ProgramRejected("program is empty")
+    try:
+        tree = ast.parse(code, mode="exec")
+    except SyntaxError as err:
+        raise ProgramRejected(f"line {err.lineno}, col {err.offset}: syntax error: {err.msg}") from None
+    called = {id(node.func) for node in ast.walk(tree) if isinstance(node, ast.Call)}
+    for node in ast.walk(tree):
+        _check_node(node)
+        if isinstance(node, ast.Attribute) and id(node) not in called and node.attr not in MATH_CONSTANTS:
+            raise ProgramRejected(f"{node.value.id}.{node.attr} can only be called", node)
+    return tree
+
+
+def _require_number(value: Any, node: ast.AST | None = None) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ProgramError(f"expected a number, got {type(value).__name__}", node)
+    if not math.isfinite(value):
+        raise ProgramError("number is not finite", node)
+    return value
+
+
+def _bounded(value: Any, node: ast.AST) -> Any:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if not math.isfinite(value) or abs(value) > _MAX_NUMBER:
+            raise ProgramError(f"number out of range (|x| > {_MAX_NUMBER:g})", node)
+    return value
+
+
+class _Break(Exception):
+    pass
+
+
+class _Continue(Exception):
+    pass
+
+
+_BINARY = {
+    ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
+    ast.Div: lambda a, b: a / b, ast.FloorDiv: lambda a, b: a // b, ast.Mod: lambda a, b: a % b,
+    ast.Pow: lambda a, b: a ** b,
+}
+_COMPARE = {
+    ast.Eq: lambda a, b: a == b, ast.NotEq: lambda a, b: a != b, ast.Lt: lambda a, b: a < b,
+    ast.LtE: lambda a, b: a <= b, ast.Gt: lambda a, b: a > b, ast.GtE: lambda a, b: a >= b,
+}
+
+
+@dataclass
+class ProgramRun:
+    statements: int = 0
+    skill_calls: int = 0
+    compute_time_s: float = 0.0
+    output: list[str] | None = None
+
+
+class Interpreter:
+    """Runs a whitelisted program against a skill target (any object with the contract's methods)."""
+
+    def __init__(self, target: Any, limits: ExecutionLimits = ExecutionLimits(),
+                 cancel: threading.Event | None = None):
+        self._target = target
+        self._limits = limits
+        self._cancel = cancel
+        self._vars: dict[str, Any] = {}
+        self._math_imported = False
+        self._run = ProgramRun(output=[])
+        self._started = 0.0
+        self._skill_time = 0.0
+
+    def run(self, tree: ast.Module) -> ProgramRun:
+        self._started = time.monotonic()
+        try:
+            self._block(tree.body)
+        except (_Break, _Continue):
+            raise ProgramError("break/continue outside a loop") from None
+        self._run.compute_time_s = time.monotonic() - self._started - self._skill_time
+        return self._run
+
+    # statements
+    def _block(self, body: list[ast.stmt]) -> None:
+        for stmt in body:
+            self._tick(stmt)
+            self._statement(stmt)
+
+    def _tick(self, node: ast.AST) -> None:
+        if self._cancel is not None and self._cancel.is_set():
+            raise ProgramAborted("aborted")
+        self._run.statements += 1
+        if self._run.statements > self._limits.max_statements:
+            raise ProgramError(f"more than {self._limits.max_statements} statements executed", node)
+        compute = time.monotonic() - self._started - self._skill_time
+        if compute > self._limits.max_wall_time_s:
+            raise ProgramError(f"program ran longer than {self._limits.max_wall_time_s:g} s", node)
+
+    def _statement(self, stmt: ast.stmt) -> None:
+        if isinstance(stmt, ast.Expr):
+            self._eval(stmt.value)
+        elif isinstance(stmt, ast.Assign):
+            value = self._eval(stmt.value)
+            for target in stmt.targets:
+                self._assign(target, value)
+        elif isinstance(stmt, ast.AugAssign):
+            current = self._eval(ast.copy_location(
+                ast.Name(stmt.target.id, ast.Load()) if isinstance(stmt.target, ast.Name)
+                else ast.Subscript(stmt.target.value, stmt.target.slice, ast.Load()), stmt))
+            self._assign(stmt.target, self._binary(stmt.op, current, self._eval(stmt.value), stmt))
+        elif isinstance(stmt, ast.For):
+            self._for(stmt)
+        elif isinstance(stmt, ast.If):
+            self._block(stmt.body if self._truth(self._eval(stmt.test)) else stmt.orelse)
+        elif isinstance(stmt, ast.Import):
+            self._math_imported = True
+        elif isinstance(stmt, ast.Break):
+            raise _Break()
+        elif isinstance(stmt, ast.Continue):
+            raise _Continue()
+        # ast.Pass: nothing to do
+
+    def _for(self, stmt: ast.For) -> None:
+        for value in self._eval(stmt.iter):
+            self._vars[stmt.target.id] = value
+            try:
+                self._block(stmt.body)
+            except _Break:
+                break
+            except _Continue:
+                continue
+
+    def _assign(self, target: ast.AST, value: Any) -> None:
+        if isinstance(target, ast.Name):
+            self._vars[target.id] = value
+        elif isinstance(target, (ast.Tuple, ast.List)):
+            if not isinstance(value, (list, tuple)) or len(value) != len(target.elts):
+                raise ProgramError(f"cannot unpack into {len(target.elts)} names", target)
+            for element, item in zip(target.elts, value):
+                self._vars[element.id] = item
+        else:
+            container = self._eval(target.value)
+            if not isinstance(container, list):
+                raise ProgramError("only list items can be assigned", target)
+            container[self._index(container, self._eval(target.slice), target)] = value
+
+    # expressions
+    def _eval(self, node: ast.expr) -> Any:
+        if isinstance(node, ast.Constant):
+            return node.value
+        if isinstance(node, ast.Name):
+            return self._name(node)
+        if isinstance(node, ast.BinOp):
+            return self._binary(node.op, self._eval(node.left), self._eval(node.right), node)
+        if isinstance(node, ast.UnaryOp):
+            operand = self._eval(node.operand)
+            if isinstance(node.op, ast.Not):
+                return not self._truth(operand)
+            number = _require_number(operand, node)
+            return -number if isinstance(node.op, ast.USub) else +number
+        if isinstance(node, ast.BoolOp):
+            result = None
+            for value_node in node.values:
+                result = self._eval(value_node)
+                if isinstance(node.op, ast.And) != self._truth(result):
+                    return result
+            return result
+        if isinstance(node, ast.Compare):
+            left = self._eval(node.left)
+            for op, right_node in zip(node.ops, node.comparators):
+                right = self._eval(right_node)
+                try:
+                    if not _COMPARE[type(op)](left, right):
+                        return False
+                except TypeError as err:
+                    raise ProgramError(str(err), node) from None
+                left = right
+            return True
+        if isinstance(node, ast.IfExp):
+            return self._eval(node.body if self._truth(self._eval(node.test)) else node.orelse)
+        if isinstance(node, (ast.List, ast.Tuple)):
+            items = [self._eval(element) for element in node.elts]
+            return items if isinstance(node, ast.List) else tuple(items)
+        if isinstance(node, ast.Subscript):
+            container = self._eval(node.value)
+            if not isinstance(container, (list, tuple)):
+                raise ProgramError("only lists can be indexed", node)
+            return container[self._index(container, self._eval(node.slice), node)]
+        if isinstance(node, ast.Attribute):
+            return self._math_constant(node)
+        if isinstance(node, ast.Call):
+            return self._call(node)
+        if isinstance(node, ast.JoinedStr):
+            return "".join(self._format(part) for part in node.values)
+        raise ProgramError(f"{type(node).__name__} cannot be evaluated", node)
+
+    def _format(self, part: ast.expr) -> str:
+        if isinstance(part, ast.Constant):
+            return str(part.value)
+        value = self._eval(part.value)
+        if part.format_spec is None:
+            return str(value)
+        try:
+            return format(value, part.format_spec.values[0].value)
+        except (TypeError, ValueError) as err:
+            raise ProgramError(str(err), part) from None
+
+    def _name(self, node: ast.Name) -> Any:
+        if node.id in self._vars:
+            return self._vars[node.id]
+        if node.id == "math" and not self._math_imported:
+            raise ProgramError("math is used before 'import math'", node)
+        if node.id in BUILTINS or node.id in ("aw", "math"):
+            raise ProgramError(f"'{node.id}' can only be called", node)
+        raise ProgramError(f"name '{node.id}' is not defined", node)
+
+    def _math_constant(self, node: ast.Attribute) -> float:
+        if node.value.id != "math" or node.attr not in MATH_CONSTANTS:
+            raise ProgramError(f"{node.value.id}.{node.attr} must be called", node)
+        if not self._math_imported:
+            raise ProgramError("math is used before 'import math'", node)
+        return getattr(math, node.attr)
+
+    @staticmethod
+    def _truth(value: Any) -> bool:
+        return bool(value)
+
+    @staticmethod
+    def _index(container: list | tuple, index: Any, node: ast.AST) -> int:
+        if isinstance(index, bool) or not isinstance(index, int):
+            raise ProgramError("list indices must be integers", node)
+        if not -len(container) <= index < len(container):
+            raise ProgramError(f"index {index} out of range", node)
+        return index
+
+    def _binary(self, op: ast.operator, left: Any, right: Any, node: ast.AST) -> Any:
+        _require_number(left, node)
+        _require_number(right, node)
+        if isinstance(op, ast.Pow) and (abs(right) > 64 or abs(left) > 1e6):
+            raise ProgramError("exponent or base too large", node)
+        try:
+            return _bounded(_BINARY[type(op)](left, right), node)
+        except ZeroDivisionError:
+            raise ProgramError("division by zero", node) from None
+        except (OverflowError, ValueError, TypeError) as err:
+            raise ProgramError(str(err), node) from None
+
+    def _call(self, node: ast.Call) -> Any:
+        func = node.func
+        args = [self._eval(arg) for arg in node.args]
+        if isinstance(func, ast.Name):
+            return self._builtin(func.id, args, node)
+        if func.value.id == "math":
+            if not self._math_imported:
+                raise ProgramError("math is used before 'import math'", node)
+            try:
+                return _bounded(getattr(math, func.attr)(*(_require_number(a, node) for a in args)), node)
+            except (TypeError, ValueError, OverflowError) as err:
+                raise ProgramError(f"math.{func.attr}: {err}", node) from None
+        return self._skill(func.attr, args, node)
+
+    def _builtin(self, name: str, args: list[Any], node: ast.Call) -> Any:
+        if name == "print":
+            self._run.output.append(" ".join(str(a) for a in args))
+            return None
+        if name == "range":
+            if not 1 <= len(args) <= 3 or any(isinstance(a, bool) or not isinstance(a, int) for a in args):
+                raise ProgramError("range() takes 1 to 3 integers", node)
+            trips = range(*args)
+            if len(trips) > self._limits.max_loop_iterations:
+                raise ProgramError(f"range of {len(trips)} exceeds {self._limits.max_loop_iterations}", node)
+            return trips
+        try:
+            return _bounded(BUILTINS[name](*args), node)
+        except ProgramError:
+            raise
+        except (TypeError, ValueError, OverflowError) as err:
+            raise ProgramError(f"{name}(): {err}", node) from None
+
+    def _skill(self, name: str, args: list[Any], node: ast.Call) -> Any:
+        skill = SKILLS[name]
+        checked = [self._skill_arg(param.kind, value, skill.signature, node)
+                   for param, value in zip(skill.params, args)]
+        self._run.skill_calls += 1
+        if self._run.skill_calls > self._limits.max_skill_calls:
+            raise ProgramError(f"more than {self._limits.max_skill_calls} skill calls", node)
+        started = time.monotonic()
+        try:
+            return getattr(self._target, name)(*checked)
+        except SkillError as err:
+            raise ProgramError(f"{skill.signature}: {err}", node) from None
+        finally:
+            self._skill_time += time.monotonic() - started
+
+    @staticmethod
+    def _skill_arg(kind: str, value: Any, signature: str, node: ast.AST) -> Any:
+        if kind == "number":
+            return float(_require_number(value, node))
+        if not isinstance(value, (list, tuple)) or len(value) != 3:
+            raise ProgramError(f"{signature} expects a list [x, y, z]", node)
+        return [float(_require_number(v, node)) for v in value]

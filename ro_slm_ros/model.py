@@ -1,0 +1,81 @@
+"""Code models: instruction in, program text out. ``LlamaCppModel`` runs a GGUF on the CPU."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+from .executor import strip_code_fences
+from .prompt import chat_messages
+
+
+@dataclass(frozen=True)
+class Generation:
+    text: str
+    prompt_tokens: int
+    completion_tokens: int
+    prefill_s: float
+    total_s: float
+
+    @property
+    def code(self) -> str:
+        return strip_code_fences(self.text)
+
+    @property
+    def decode_s(self) -> float:
+        return max(self.total_s - self.prefill_s, 0.0)
+
+    def timings(self) -> dict[str, float]:
+        return {
+            "generation_s": round(self.total_s, 3),
+            "prefill_s": round(self.prefill_s, 3),
+            "prompt_tokens": self.prompt_tokens,
+            "completion_tokens": self.completion_tokens,
+            "prefill_tokens_per_s": round(self.prompt_tokens / self.prefill_s, 1) if self.prefill_s else 0.0,
+            "decode_tokens_per_s": round(self.completion_tokens / self.decode_s, 1) if self.decode_s else 0.0,
+        }
+
+
+class CodeModel(Protocol):
+    def generate(self, instruction: str) -> Generation: ...
+
+
+class LlamaCppModel:
+    """A GGUF model (with an optional GGUF LoRA adapter) run by llama.cpp."""
+
+    def __init__(self, model_path: Path, lora_path: Path | None = None, prompt_style: str = "gsce",
+                 n_threads: int = 2, n_ctx: int = 2048, temperature: float = 0.0,
+                 max_tokens: int = 384, seed: int = 0):
+        from llama_cpp import Llama
+
+        for path in (model_path, lora_path):
+            if path is not None and not Path(path).is_file():
+                raise FileNotFoundError(f"model file not found: {path}")
+        self.model_path = Path(model_path)
+        self.lora_path = Path(lora_path) if lora_path else None
+        self.prompt_style = prompt_style
+        self.temperature = temperature
+        self.max_tokens = max_tokens
+        self._llm = Llama(model_path=str(model_path), lora_path=str(lora_path) if lora_path else None,
+                          n_threads=n_threads, n_ctx=n_ctx, seed=seed, verbose=False)
+
+    def generate(self, instruction: str) -> Generation:
+        started = time.monotonic()
+        first_token_at = None
+        pieces: list[str] = []
+        completion_tokens = 0
+        stream = self._llm.create_chat_completion(
+            messages=chat_messages(instruction, self.prompt_style), temperature=self.temperature,
+            max_tokens=self.max_tokens, stream=True)
+        for chunk in stream:
+            delta = chunk["choices"][0]["delta"].get("content")
+            if delta:
+                if first_token_at is None:
+                    first_token_at = time.monotonic()
+                pieces.append(delta)
+                completion_tokens += 1
+        finished = time.monotonic()
+        prompt_tokens = self._llm.n_tokens - completion_tokens
+        return Generation("".join(pieces), max(prompt_tokens, 0), completion_tokens,
+                          (first_token_at or finished) - started, finished - started)

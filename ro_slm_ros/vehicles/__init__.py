@@ -1,0 +1,116 @@
+"""Vehicle backends. Each one carries out the contract's skills and blocks until they are done.
+
+* ``kinematic.SimulatedVehicle``: in-process kinematic model, instant or real time.
+* ``ros_sim.RosSimVehicle``: flies the ``roslm_sim_vehicle`` node over ROS topics and services.
+* ``mavlink.MavlinkVehicle``: PX4 or ArduPilot through pymavlink.
+"""
+from __future__ import annotations
+
+import abc
+import math
+import threading
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from ..contract import AIRBORNE_MIN_ALTITUDE_M, GROUND_Z_M, wrap_delta, wrap_heading
+from ..executor import ProgramAborted, SkillError
+
+POLL_PERIOD_S = 0.02
+# A pose counts as reached once it is within tolerance and has stopped moving faster than this.
+SETTLED_SPEED_M_S = 0.1
+SETTLED_YAW_RATE_DEG_S = 2.0
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    position: tuple[float, float, float]  # world NED, metres
+    yaw_deg: float  # [0, 360), clockwise from north
+    airborne: bool
+
+    @property
+    def pose(self) -> tuple[float, float, float, float]:
+        return (*self.position, self.yaw_deg)
+
+    @staticmethod
+    def from_pose(x: float, y: float, z: float, yaw_deg: float) -> "VehicleState":
+        return VehicleState((x, y, z), wrap_heading(yaw_deg), GROUND_Z_M - z > AIRBORNE_MIN_ALTITUDE_M)
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    position_m: float = 0.3
+    yaw_deg: float = 3.0
+
+    def reached(self, state: VehicleState, position: tuple[float, float, float] | None,
+                yaw_deg: float | None) -> bool:
+        if position is not None:
+            error = sum((a - b) ** 2 for a, b in zip(state.position, position)) ** 0.5
+            if error > self.position_m:
+                return False
+        return yaw_deg is None or abs(wrap_delta(state.yaw_deg - yaw_deg)) <= self.yaw_deg
+
+
+class Vehicle(abc.ABC):
+    """The skill target of the executor. Motion skills block until reached, aborted or timed out."""
+
+    def __init__(self) -> None:
+        self.cancel = threading.Event()
+
+    @abc.abstractmethod
+    def state(self) -> VehicleState: ...
+
+    @abc.abstractmethod
+    def takeoff(self) -> None: ...
+
+    @abc.abstractmethod
+    def land(self) -> None: ...
+
+    @abc.abstractmethod
+    def fly_to(self, point: list[float]) -> None: ...
+
+    @abc.abstractmethod
+    def set_yaw(self, deg: float) -> None: ...
+
+    @abc.abstractmethod
+    def hold(self) -> None:
+        """Stop and hold the current pose (used after an abort; never raises ProgramAborted)."""
+
+    def get_yaw(self) -> float:
+        return self.state().yaw_deg
+
+    def get_drone_position(self) -> list[float]:
+        return list(self.state().position)
+
+    def close(self) -> None:
+        pass
+
+    def _wait_until(self, reached: Callable[[], bool], timeout_s: float, what: str) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not reached():
+            if self.cancel.is_set():
+                raise ProgramAborted(f"aborted during {what}")
+            if time.monotonic() > deadline:
+                raise SkillError(f"{what} not reached within {timeout_s:g} s")
+            time.sleep(POLL_PERIOD_S)
+
+    def _wait_for_pose(self, tolerance: Tolerance, position: tuple[float, float, float] | None,
+                       yaw_deg: float | None, timeout_s: float, what: str,
+                       while_waiting: Callable[[], None] = lambda: None) -> None:
+        previous = [self.state(), time.monotonic()]
+
+        def settled() -> bool:
+            while_waiting()
+            state, now = self.state(), time.monotonic()
+            dt = max(now - previous[1], 1e-3)
+            speed = math.dist(state.position, previous[0].position) / dt
+            yaw_rate = abs(wrap_delta(state.yaw_deg - previous[0].yaw_deg)) / dt
+            previous[:] = [state, now]
+            return (speed < SETTLED_SPEED_M_S and yaw_rate < SETTLED_YAW_RATE_DEG_S
+                    and tolerance.reached(state, position, yaw_deg))
+
+        self._wait_until(settled, timeout_s, what)
+
+    def _require_airborne(self, skill: str) -> None:
+        if not self.state().airborne:
+            raise SkillError(f"{skill} needs the vehicle airborne; call aw.takeoff() first")

@@ -1,0 +1,30 @@
+import subprocess
+import sys
+from pathlib import Path
+
+ROSLM = str(Path(sys.executable).parent / "roslm")
+
+
+def check(tmp_path, program, *args):
+    path = tmp_path / "program.py"
+    path.write_text(program)
+    return subprocess.run([ROSLM, "check", str(path), *args], capture_output=True, text=True, timeout=60)
+
+
+def test_check_prints_the_planned_actions(tmp_path):
+    result = check(tmp_path, "```python\naw.set_yaw(90)\naw.fly_to([0, 4, -10])\n```\n")
+    assert result.returncode == 0, result.stderr
+    assert "ACCEPTED: 2 actions" in result.stdout
+    assert "dyaw=+90.0" in result.stdout and "dy=+4.00" in result.stdout
+
+
+def test_check_exits_non_zero_with_the_reason(tmp_path):
+    result = check(tmp_path, "import subprocess\n")
+    assert result.returncode == 1
+    assert "REJECTED: line 1, col 0: only 'import math' is allowed" in result.stdout
+
+
+def test_check_uses_the_start_pose(tmp_path):
+    result = check(tmp_path, "aw.land()", "--start", "0", "0", "0", "0")
+    assert result.returncode == 1
+    assert "airborne" in result.stdout

@@ -1,0 +1,105 @@
+"""roslm_node and roslm_sim_vehicle as real rclpy nodes talking over real topics and services."""
+import json
+import math
+
+import pytest
+from std_msgs.msg import Empty, String
+
+from rosgraph import RosGraph
+
+
+@pytest.fixture
+def graph(tmp_path):
+    ros = RosGraph({"audit_log": str(tmp_path / "audit.jsonl")})
+    yield ros
+    ros.close()
+
+
+def pose(graph):
+    return graph.sim.state().pose
+
+
+def test_program_flies_the_sim_vehicle_to_the_expected_pose(graph, tmp_path):
+    program = "aw.set_yaw(90)\nx, y, z = aw.get_drone_position()\naw.fly_to([x + 2, y, z - 1])\n"
+    graph.programs.publish(String(data=program))
+    final = graph.wait_terminal(1, 20.0)[0]
+    assert graph.states_of(final["id"]) == ["received", "executing", "done"]
+    assert final["actions"] == [pytest.approx([0, 0, 0, 90], abs=0.5), pytest.approx([2, 0, -1, 0], abs=0.05)]
+    x, y, z, yaw = pose(graph)
+    assert (x, y, z, yaw) == pytest.approx((2, 0, -11, 90), abs=0.3)
+    assert graph.code and "aw.fly_to" in graph.code[0]
+    audit = [json.loads(line) for line in (tmp_path / "audit.jsonl").read_text().splitlines()]
+    assert audit[0]["verdict"] == "done" and audit[0]["plan"]["actions"] and audit[0]["executed_actions"]
+
+
+def test_geofence_breach_is_rejected_and_the_vehicle_never_moves(graph):
+    before = pose(graph)
+    graph.programs.publish(String(data="aw.fly_to([80, 0, -10])"))
+    final = graph.wait_terminal(1, 10.0)[0]
+    assert final["state"] == "rejected"
+    assert "geofence" in final["detail"]
+    assert graph.states_of(final["id"]) == ["received", "rejected"]
+    graph.spin_until(lambda: False, 0.5)
+    assert pose(graph) == pytest.approx(before, abs=1e-6)
+    assert graph.code == []
+
+
+@pytest.mark.parametrize("program, reason", [
+    ("import os\nos.system('true')", "only 'import math'"),
+    ("aw.fly_to([0, 0, -10]", "syntax error"),
+    ("", "empty program"),
+    ("x = 1", "does nothing"),
+    ("aw.fly_to([0, 0, -10.5])\nx = 1 / 0", "division by zero"),
+])
+def test_bad_programs_get_a_clear_rejection_and_the_node_survives(graph, program, reason):
+    before = pose(graph)
+    graph.programs.publish(String(data=program))
+    final = graph.wait_terminal(1, 10.0)[0]
+    assert final["state"] == "rejected" and reason in final["detail"]
+    assert pose(graph) == pytest.approx(before, abs=1e-6)
+    graph.programs.publish(String(data="aw.set_yaw(30)"))
+    assert graph.wait_terminal(2, 10.0)[1]["state"] == "done"
+
+
+def test_abort_stops_the_running_program_and_the_vehicle_holds(graph):
+    graph.programs.publish(String(data="aw.fly_to([20, 0, -10])"))
+    graph.spin_until(lambda: pose(graph)[0] > 2.0, 10.0)
+    graph.aborts.publish(Empty())
+    final = graph.wait_terminal(1, 5.0)[0]
+    assert final["state"] == "aborted"
+    assert "holding" in final["detail"]
+    stopped_at = pose(graph)[0]
+    graph.spin_until(lambda: False, 1.0)
+    assert pose(graph)[0] == pytest.approx(stopped_at, abs=0.25)
+    assert stopped_at < 5.0
+
+
+def test_full_queue_rejects_explicitly_and_every_job_ends_once(tmp_path):
+    graph = RosGraph({"audit_log": "", "queue_size": 1})
+    try:
+        for _ in range(4):
+            graph.programs.publish(String(data="aw.set_yaw(aw.get_yaw() + 30)"))
+        finals = graph.wait_terminal(4, 20.0)
+        assert sorted(f["state"] for f in finals).count("rejected") >= 1
+        assert any("queue full" in f["detail"] for f in finals)
+        ids = [f["id"] for f in finals]
+        assert len(ids) == len(set(ids)) == 4
+    finally:
+        graph.close()
+
+
+def test_instruction_through_the_real_model_reaches_one_terminal_state(graph):
+    graph.instructions.publish(String(data=json.dumps({"id": "op-7", "text": "Fly 4 meters up in the world frame."})))
+    finals = graph.wait_terminal(1, 90.0)
+    assert [f["id"] for f in finals] == ["op-7"]
+    states = graph.states_of("op-7")
+    assert states[:2] == ["received", "generating"]
+    assert states[-1] in ("done", "rejected", "failed")
+    assert finals[0]["timings"]["completion_tokens"] > 0
+
+
+def test_empty_instruction_is_rejected_without_calling_the_model(graph):
+    graph.instructions.publish(String(data="   "))
+    final = graph.wait_terminal(1, 5.0)[0]
+    assert final["state"] == "rejected" and "empty instruction" in final["detail"]
+    assert "generating" not in graph.states_of(final["id"])
