@@ -12,6 +12,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{package_name}"]),
         (f"share/{package_name}", ["package.xml"]),
         (f"share/{package_name}/config", glob("config/*.yaml")),
+        (f"share/{package_name}/suites", glob("suites/*")),
         (f"share/{package_name}/models", glob("models/*.yaml") + glob("models/*.gguf") + glob("models/*.md")),
     ],
     python_requires=">=3.10",
@@ -24,7 +25,8 @@ setup(
         "matplotlib",
     ],
     extras_require={
-        "test": ["pytest"],
+        # llama_cpp.server: the local OpenAI-compatible endpoint that the tests talk to.
+        "test": ["pytest", "fastapi", "uvicorn", "sse-starlette", "starlette-context", "pydantic-settings"],
         "train": ["torch==2.13.0", "transformers", "peft", "gguf", "sentencepiece"],
     },
     zip_safe=True,

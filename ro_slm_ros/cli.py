@@ -81,6 +81,35 @@ def demo(args: argparse.Namespace) -> int:
         rclpy.try_shutdown()
 
 
+def evaluate(args: argparse.Namespace) -> int:
+    from .evaluation.run import evaluate as run_evaluation
+    from .evaluation.sources import ChatEndpoint, GgufSource, OpenAISource, ReferenceSource
+
+    if args.source == "reference":
+        source = ReferenceSource()
+    elif args.source == "gguf":
+        from .model import LlamaCppModel
+        params = config.load_params(args.params)
+        if args.model:
+            params["model.path"], params["model.lora_path"] = args.model, args.lora or ""
+        if args.prompt_style:
+            params["model.prompt_style"] = args.prompt_style
+        choice = config.model_choice(params)
+        source = GgufSource(LlamaCppModel(choice.path, choice.lora_path, choice.prompt_style,
+                                          params["model.n_threads"], params["model.n_ctx"], args.temperature,
+                                          params["model.max_tokens"], params["model.seed"]))
+    else:
+        endpoint = ChatEndpoint.from_env(args.base_url, args.api_model, args.api_key)
+        source = OpenAISource(endpoint, args.temperature, args.corrective_rounds)
+    results = run_evaluation(args.suite, source, args.runs, args.out)
+    for name, summary in results["suites"].items():
+        ref, strict = summary["reference_rule"], summary["strict"]
+        print(f"{name:22s} n={summary['n']:3d}  reference SR {100 * ref['sr']:5.1f}  C {100 * ref['completeness']:5.1f}"
+              f"   strict SR {100 * strict['sr']:5.1f}  C {100 * strict['completeness']:5.1f}")
+    print(f"wrote {args.out / 'results.json'} and {args.out / 'report.md'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="roslm", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -91,6 +120,24 @@ def build_parser() -> argparse.ArgumentParser:
     check_cmd.add_argument("--start", type=float, nargs=4, metavar=("X", "Y", "Z", "YAW"),
                            help="start pose, world NED (default: hovering at [0, 0, -10], yaw 0)")
     check_cmd.set_defaults(run=check)
+
+    eval_cmd = commands.add_parser("eval", help="score a code source on benchmark suites")
+    eval_cmd.add_argument("--suite", action="append", required=True,
+                          help="basic, advanced, basic_real_world, advanced_real_world, or a JSONL path (repeatable)")
+    eval_cmd.add_argument("--source", choices=("reference", "gguf", "openai"), default="gguf")
+    eval_cmd.add_argument("--model", help="GGUF file (default: the shipped model)")
+    eval_cmd.add_argument("--lora", help="GGUF LoRA adapter")
+    eval_cmd.add_argument("--prompt-style", choices=("gsce", "compact"), help="default: the model's own")
+    eval_cmd.add_argument("--params", type=Path, help="ROS params file for model settings")
+    eval_cmd.add_argument("--runs", type=int, default=1)
+    eval_cmd.add_argument("--temperature", type=float, default=0.0)
+    eval_cmd.add_argument("--base-url", help="OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1 (or OPENAI_BASE_URL)")
+    eval_cmd.add_argument("--api-model", help="model name for the endpoint (or OPENAI_MODEL)")
+    eval_cmd.add_argument("--api-key", help="API key (or OPENAI_API_KEY)")
+    eval_cmd.add_argument("--corrective-rounds", type=int, default=0,
+                          help="corrective GSCE: evaluate and refine up to N rounds (openai source)")
+    eval_cmd.add_argument("--out", type=Path, required=True)
+    eval_cmd.set_defaults(run=evaluate)
 
     demo_cmd = commands.add_parser("demo", help="fly one instruction through roslm_node on the simulated vehicle")
     demo_cmd.add_argument("--instruction", default=SAMPLE_INSTRUCTION)

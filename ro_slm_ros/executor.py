@@ -267,8 +267,10 @@ class Interpreter:
     """Runs a whitelisted program against a skill target (any object with the contract's methods)."""
 
     def __init__(self, target: Any, limits: ExecutionLimits = ExecutionLimits(),
-                 cancel: threading.Event | None = None):
+                 cancel: threading.Event | None = None,
+                 after_statement: Callable[[ast.stmt], None] | None = None):
         self._target = target
+        self._after_statement = after_statement
         self._limits = limits
         self._cancel = cancel
         self._vars: dict[str, Any] = {}
@@ -291,6 +293,8 @@ class Interpreter:
         for stmt in body:
             self._tick(stmt)
             self._statement(stmt)
+            if self._after_statement is not None and not isinstance(stmt, (ast.For, ast.If)):
+                self._after_statement(stmt)
 
     def _tick(self, node: ast.AST) -> None:
         if self._cancel is not None and self._cancel.is_set():

@@ -1,0 +1,22 @@
+"""Plans (lists of world transitions) compiled to programs in one canonical, readable style."""
+from __future__ import annotations
+
+
+def _offset(name: str, delta: float) -> str:
+    delta = round(delta, 3)
+    if delta == 0:
+        return name
+    magnitude = f"{abs(delta):g}"
+    return f"{name} + {magnitude}" if delta > 0 else f"{name} - {magnitude}"
+
+
+def program_from_transitions(transitions: list[list[float]]) -> str:
+    """One skill call per transition: a relative ``fly_to`` for a move, a relative ``set_yaw`` for a turn."""
+    lines: list[str] = []
+    for dx, dy, dz, dyaw in transitions:
+        if any(round(d, 3) for d in (dx, dy, dz)):
+            lines.append("x, y, z = aw.get_drone_position()")
+            lines.append(f"aw.fly_to([{_offset('x', dx)}, {_offset('y', dy)}, {_offset('z', dz)}])")
+        if round(dyaw, 3):
+            lines.append(f"aw.set_yaw({_offset('aw.get_yaw()', dyaw)})")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,1 @@
+"""Benchmark suites, scoring rules, code sources and ``roslm eval``."""
