@@ -207,10 +207,11 @@ class RoslmNode(Node):
         try:
             plan = self._runner.preflight(code)
         except Rejected as err:
-            job.timings["preflight_s"] = round(time.monotonic() - started, 3)
-            self._finish(job, "rejected", f"pre-flight: {err}")
-            return
+            plan, rejection = None, err
         job.timings["preflight_s"] = round(time.monotonic() - started, 3)
+        if plan is None:
+            self._finish(job, "rejected", f"pre-flight: {rejection}")
+            return
         job.record["plan"] = plan.to_dict()
         if job.cancelled.is_set():
             self._finish(job, "aborted", "aborted before execution")

@@ -11,6 +11,7 @@ import urllib.request
 from dataclasses import dataclass
 from typing import Protocol
 
+from ..executor import strip_code_fences
 from ..model import Generation, LlamaCppModel
 from ..prompt import chat_messages
 from .scoring import fly
@@ -140,8 +141,7 @@ class OpenAISource:
         prompt_tokens, completion_tokens = usage.get("prompt_tokens", 0), usage.get("completion_tokens", 0)
         self.last_transcript = [{"round": 0, "program": text}]
         for round_number in range(1, self.rounds + 1):
-            candidate = Generation(text, 0, 0, 0.0, 0.0).code
-            flight = fly(candidate)
+            flight = fly(strip_code_fences(text))
             moves = f"The program failed: {flight.error}" if flight.error else describe_actions(flight.call_actions)
             verdict_text, usage = self.endpoint.chat(
                 [{"role": "system", "content": EVALUATOR_PROMPT},

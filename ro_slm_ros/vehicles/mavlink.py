@@ -239,9 +239,12 @@ class MavlinkVehicle(Vehicle):
         altitude = -self.state().position[2]
         self._stream(None)
         self._command(mavlink.MAV_CMD_NAV_LAND, 0, 0, 0, math.nan, 0, 0, 0)
-        # Landed means disarmed: both autopilots disarm once their land detector has triggered.
-        self._wait_until(lambda: self.state() and not self._armed, altitude / VERTICAL_SPEED_M_S + self._margin_s,
-                         "landing and disarming")
+        self._wait_until(self._landed, altitude / VERTICAL_SPEED_M_S + self._margin_s, "landing and disarming")
+
+    def _landed(self) -> bool:
+        """Landed means disarmed: both autopilots disarm once their land detector has triggered."""
+        self.state()  # raises on link loss
+        return not self._armed
 
     def fly_to(self, point: list[float]) -> None:
         self._require_airborne("aw.fly_to()")
