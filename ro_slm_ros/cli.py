@@ -94,10 +94,8 @@ def evaluate(args: argparse.Namespace) -> int:
             params["model.path"], params["model.lora_path"] = args.model, args.lora or ""
         if args.prompt_style:
             params["model.prompt_style"] = args.prompt_style
-        choice = config.model_choice(params)
-        source = GgufSource(LlamaCppModel(choice.path, choice.lora_path, choice.prompt_style,
-                                          params["model.n_threads"], params["model.n_ctx"], args.temperature,
-                                          params["model.max_tokens"], params["model.seed"]))
+        params["model.temperature"] = args.temperature
+        source = GgufSource(LlamaCppModel.from_params(params))
     else:
         endpoint = ChatEndpoint.from_env(args.base_url, args.api_model, args.api_key)
         source = OpenAISource(endpoint, args.temperature, args.corrective_rounds)

@@ -4,8 +4,9 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
+from . import config
 from .executor import strip_code_fences
 from .prompt import chat_messages
 
@@ -59,6 +60,14 @@ class LlamaCppModel:
         self.max_tokens = max_tokens
         self._llm = Llama(model_path=str(model_path), lora_path=str(lora_path) if lora_path else None,
                           n_threads=n_threads, n_ctx=n_ctx, seed=seed, verbose=False)
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any]) -> "LlamaCppModel":
+        """The model that the ``model.*`` parameters choose (see ``config.model_choice``)."""
+        choice = config.model_choice(params)
+        return cls(choice.path, choice.lora_path, choice.prompt_style, params["model.n_threads"],
+                   params["model.n_ctx"], params["model.temperature"], params["model.max_tokens"],
+                   params["model.seed"])
 
     def generate(self, instruction: str) -> Generation:
         started = time.monotonic()

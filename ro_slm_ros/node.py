@@ -119,13 +119,10 @@ class RoslmNode(Node):
         if self._model is not None:
             return
         try:
-            choice = config.model_choice(self.params)
-            self.get_logger().info(f"loading {choice.path.name}"
-                                   + (f" with adapter {choice.lora_path.name}" if choice.lora_path else ""))
-            self._model = LlamaCppModel(choice.path, choice.lora_path, choice.prompt_style,
-                                        self.params["model.n_threads"], self.params["model.n_ctx"],
-                                        self.params["model.temperature"], self.params["model.max_tokens"],
-                                        self.params["model.seed"])
+            model = LlamaCppModel.from_params(self.params)
+            self.get_logger().info(f"loaded {model.model_path.name}"
+                                   + (f" with adapter {model.lora_path.name}" if model.lora_path else ""))
+            self._model = model
         except Exception as err:  # any load failure must leave programs working
             self._model_error = f"model unavailable: {err}"
             self.get_logger().error(self._model_error)

@@ -29,16 +29,14 @@ def main() -> None:
     parser.add_argument("--prompt-style", default="")
     args = parser.parse_args()
     params = dict(config.DEFAULTS, **{"model.prompt_style": args.prompt_style})
-    choice = config.model_choice(params)
     started = time.monotonic()
-    model = LlamaCppModel(choice.path, choice.lora_path, choice.prompt_style, params["model.n_threads"],
-                          params["model.n_ctx"], 0.0, params["model.max_tokens"])
+    model = LlamaCppModel.from_params(params)
     load_s = time.monotonic() - started
     _, tasks = load_suite(args.suite)
     timings = [model.generate(task.instruction).timings() for task in tasks[:args.n]]
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"model: {choice.path.name}  adapter: {choice.lora_path.name if choice.lora_path else '-'}  "
-          f"prompt: {choice.prompt_style}  threads: {params['model.n_threads']}")
+    print(f"model: {model.model_path.name}  adapter: {model.lora_path.name if model.lora_path else '-'}  "
+          f"prompt: {model.prompt_style}  threads: {params['model.n_threads']}")
     print(f"load: {load_s:.2f} s   RSS after runs: {rss_mb():.0f} MB   peak RSS: {peak_mb:.0f} MB")
     for key in ("generation_s", "prompt_tokens", "completion_tokens", "prefill_tokens_per_s", "decode_tokens_per_s"):
         values = [t[key] for t in timings]

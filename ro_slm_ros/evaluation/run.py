@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import json
 import statistics
-from collections import defaultdict
 from pathlib import Path
 
 from tqdm import tqdm
@@ -31,7 +30,7 @@ def evaluate(suite_names: list[str], source: CodeSource, runs: int, out: Path, p
             for run in range(runs):
                 rows = []
                 for task in tasks:
-                    rows.append(_evaluate_task(task, source, run, out, name, plot_failures and run == 0, latencies))
+                    rows.append(_evaluate_task(task, source, run, out, plot_failures and run == 0, latencies))
                     progress.update()
                 per_run.append(rows)
             results["suites"][name] = _summarise(per_run)
@@ -41,7 +40,7 @@ def evaluate(suite_names: list[str], source: CodeSource, runs: int, out: Path, p
     return results
 
 
-def _evaluate_task(task, source, run, out, suite, plot, latencies) -> dict:
+def _evaluate_task(task, source, run, out, plot, latencies) -> dict:
     try:
         generation = source.generate(task, run)
     except Exception as err:  # a source failure scores 0 and is reported, never stops the run

@@ -72,8 +72,7 @@ def fly(source: str, limits: ExecutionLimits = ExecutionLimits()) -> Flight:
         Interpreter(recorder, limits, after_statement=after_statement).run(parse_program(source, limits))
     except (ProgramRejected, ProgramError, SkillError) as err:
         error = str(err)
-    calls = [transition(call.before, call.after) for call in recorder.calls]
-    return Flight(statement_actions, calls, vehicle.trajectory, error)
+    return Flight(statement_actions, [call.transition for call in recorder.calls], vehicle.trajectory, error)
 
 
 @dataclass(frozen=True)

@@ -136,18 +136,23 @@ class OpenAISource:
 
     def generate(self, task: Task, run: int) -> Generation:
         started = time.monotonic()
+        tokens = {"prompt_tokens": 0, "completion_tokens": 0}
+
+        def chat(messages: list[dict], temperature: float, max_tokens: int) -> str:
+            text, usage = self.endpoint.chat(messages, temperature, max_tokens)
+            for key in tokens:
+                tokens[key] += usage.get(key, 0)
+            return text
+
         messages = chat_messages(task.instruction, "gsce")
-        text, usage = self.endpoint.chat(messages, self.temperature, self.max_tokens)
-        prompt_tokens, completion_tokens = usage.get("prompt_tokens", 0), usage.get("completion_tokens", 0)
+        text = chat(messages, self.temperature, self.max_tokens)
         self.last_transcript = [{"round": 0, "program": text}]
         for round_number in range(1, self.rounds + 1):
             flight = fly(strip_code_fences(text))
             moves = f"The program failed: {flight.error}" if flight.error else describe_actions(flight.call_actions)
-            verdict_text, usage = self.endpoint.chat(
-                [{"role": "system", "content": EVALUATOR_PROMPT},
-                 {"role": "user", "content": f"Instruction: {task.instruction}\nMoves:\n{moves}"}], 0.0, 200)
-            prompt_tokens += usage.get("prompt_tokens", 0)
-            completion_tokens += usage.get("completion_tokens", 0)
+            verdict_text = chat([{"role": "system", "content": EVALUATOR_PROMPT},
+                                 {"role": "user", "content": f"Instruction: {task.instruction}\nMoves:\n{moves}"}],
+                                0.0, 200)
             verdict = _VERDICT.search(verdict_text)
             accepted = verdict is not None and verdict.group(1).upper() == "YES" and flight.error is None
             self.last_transcript.append({"round": round_number, "moves": moves, "verdict": verdict_text,
@@ -158,12 +163,9 @@ class OpenAISource:
                 {"role": "assistant", "content": text},
                 {"role": "user", "content": f"That program made these moves:\n{moves}\nA reviewer said: "
                                             f"{verdict_text.strip()}\nWrite the corrected program."}]
-            text, usage = self.endpoint.chat(messages, self.temperature, self.max_tokens)
-            prompt_tokens += usage.get("prompt_tokens", 0)
-            completion_tokens += usage.get("completion_tokens", 0)
+            text = chat(messages, self.temperature, self.max_tokens)
             self.last_transcript.append({"round": round_number, "program": text})
-        elapsed = time.monotonic() - started
-        return Generation(text, prompt_tokens, completion_tokens, 0.0, elapsed)
+        return Generation(text, tokens["prompt_tokens"], tokens["completion_tokens"], 0.0, time.monotonic() - started)
 
     def describe(self) -> dict:
         return {"kind": "openai", "base_url": self.endpoint.base_url, "model": self.endpoint.model,
