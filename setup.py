@@ -27,7 +27,7 @@ setup(
     extras_require={
         # llama_cpp.server: the local OpenAI-compatible endpoint that the tests talk to.
         "test": ["pytest", "fastapi", "uvicorn", "sse-starlette", "starlette-context", "pydantic-settings"],
-        "train": ["torch==2.13.0", "transformers", "peft", "gguf", "sentencepiece"],
+        "train": ["torch==2.13.0", "transformers==5.27.0", "peft==0.22.0", "gguf", "sentencepiece", "safetensors"],
     },
     zip_safe=True,
     maintainer="ro_slm_ros maintainers",

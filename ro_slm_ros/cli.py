@@ -7,9 +7,18 @@ import sys
 import time
 from pathlib import Path
 
+import yaml
+
 from . import config
 
 SAMPLE_INSTRUCTION = "Turn to face the local east, then fly 4 meters left in the drone's body frame."
+EXPORT_CHECK_INSTRUCTIONS = (
+    "Climb 4 meters, then turn 60 degrees counterclockwise.",
+    "Fly 7 m west in the world frame and then 3 m forward in the body frame.",
+    "Take off and rise 6 m. Fly a 4 m square going north, east, south, then west in world axes.",
+    "Turn to face south, then move diagonally up and to the right at 30 degrees for 8 meters in the body frame.",
+    "Take off, climb 3 m, and fly a 6-metre square by flying forward in the body frame and turning left at each corner.",
+)
 
 
 def check(args: argparse.Namespace) -> int:
@@ -108,6 +117,62 @@ def evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def synth(args: argparse.Namespace) -> int:
+    from .synthesis.run import SynthConfig, base_tokenizer, synthesize
+
+    synth_config = SynthConfig.load(args.config)
+    if args.keep_comments:
+        synth_config.keep_comments = True
+    if args.plans:
+        synth_config.plans = args.plans
+    teacher = None
+    if args.teacher_url:
+        from .evaluation.sources import ChatEndpoint
+        from .synthesis.teacher import Teacher
+        teacher = Teacher(ChatEndpoint.from_env(args.teacher_url, args.teacher_model, args.teacher_api_key))
+        if args.teacher_batches is not None:
+            synth_config.teacher_batches = args.teacher_batches
+    tokenizer = base_tokenizer(config.model_choice(config.load_params(None)).path)
+    stats = synthesize(synth_config, args.out, args.seed, tokenizer, teacher)
+    print(f"train {stats['pairs']['train']} pairs, val {stats['pairs']['val']} pairs from {stats['plans']} plans; "
+          f"{stats['verification']['failed']} failed verification; "
+          f"excluded by decontamination: {stats['decontamination']['excluded']}")
+    if "teacher" in stats:
+        print(f"teacher: {stats['teacher']['pairs_accepted']} pairs accepted from "
+              f"{stats['teacher']['instructions_proposed']} proposed; rejected: {stats['teacher']['rejected']}")
+    print(f"wrote {args.out / 'train.jsonl'}, {args.out / 'val.jsonl'} and {args.out / 'stats.json'}")
+    return 0
+
+
+def train(args: argparse.Namespace) -> int:
+    from .training.common import load_config
+
+    overrides = dict(item.split("=", 1) for item in args.set or [])
+    overrides = {key: yaml.safe_load(value) for key, value in overrides.items()}
+    if args.stage == "sft":
+        from .training.sft import SFTConfig, train as run
+        adapter = run(load_config(SFTConfig, args.config, overrides))
+    else:
+        from .training.grpo import GRPOConfig, train as run
+        adapter = run(load_config(GRPOConfig, args.config, overrides))
+    print(f"adapter saved to {adapter}")
+    return 0
+
+
+def export(args: argparse.Namespace) -> int:
+    from .training.export import export as run_export
+
+    instructions = args.check_instruction or list(EXPORT_CHECK_INSTRUCTIONS)
+    report = run_export(args.adapter, args.base, args.out, args.merge, instructions, args.prompt_style)
+    for key in ("check_adapter", "check_merged"):
+        if key in report:
+            check = report[key]
+            print(f"{key}: {check['identical']}/{check['n']} identical programs, "
+                  f"{check['same_actions']}/{check['n']} with the same actions as the HF model")
+    print(f"wrote {report['adapter']}" + (f" and {report['merged']}" if "merged" in report else ""))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="roslm", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -136,6 +201,34 @@ def build_parser() -> argparse.ArgumentParser:
                           help="corrective GSCE: evaluate and refine up to N rounds (openai source)")
     eval_cmd.add_argument("--out", type=Path, required=True)
     eval_cmd.set_defaults(run=evaluate)
+
+    synth_cmd = commands.add_parser("synth", help="synthesise a verified, decontaminated fine-tuning dataset")
+    synth_cmd.add_argument("--out", type=Path, required=True)
+    synth_cmd.add_argument("--config", type=Path, help="synthesis YAML (default: built-in settings, see config/synth.yaml)")
+    synth_cmd.add_argument("--seed", type=int, default=0)
+    synth_cmd.add_argument("--plans", type=int, help="number of distinct plans (overrides the config)")
+    synth_cmd.add_argument("--keep-comments", action="store_true", help="keep code comments (ablation)")
+    synth_cmd.add_argument("--teacher-url", help="OpenAI-compatible endpoint of an LLM teacher (optional)")
+    synth_cmd.add_argument("--teacher-model", help="model name at the teacher endpoint")
+    synth_cmd.add_argument("--teacher-api-key")
+    synth_cmd.add_argument("--teacher-batches", type=int, help="teacher F1 requests (overrides the config)")
+    synth_cmd.set_defaults(run=synth)
+
+    train_cmd = commands.add_parser("train", help="fine-tune: LoRA SFT, then GRPO")
+    train_cmd.add_argument("stage", choices=("sft", "grpo"))
+    train_cmd.add_argument("--config", type=Path, help="YAML config (config/train_sft.yaml, config/train_grpo.yaml)")
+    train_cmd.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one config value")
+    train_cmd.set_defaults(run=train)
+
+    export_cmd = commands.add_parser("export", help="LoRA -> GGUF adapter (and optionally a merged GGUF), checked")
+    export_cmd.add_argument("--adapter", type=Path, required=True, help="PEFT adapter directory")
+    export_cmd.add_argument("--out", type=Path, required=True, help="GGUF adapter file to write")
+    export_cmd.add_argument("--base", default="", help="base GGUF (default: the shipped base)")
+    export_cmd.add_argument("--merge", choices=("f16", "q8_0", "q4_k_m"),
+                            help="also write a merged standalone GGUF of this type")
+    export_cmd.add_argument("--prompt-style", default="compact")
+    export_cmd.add_argument("--check-instruction", action="append", help="instruction for the HF/GGUF check")
+    export_cmd.set_defaults(run=export)
 
     demo_cmd = commands.add_parser("demo", help="fly one instruction through roslm_node on the simulated vehicle")
     demo_cmd.add_argument("--instruction", default=SAMPLE_INSTRUCTION)

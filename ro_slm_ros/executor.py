@@ -137,11 +137,14 @@ def _check_node(node: ast.AST) -> None:
     elif isinstance(node, ast.For):
         if node.orelse:
             raise ProgramRejected("for/else is not allowed", node)
-        if not (isinstance(node.iter, ast.Call) and isinstance(node.iter.func, ast.Name)
-                and node.iter.func.id == "range"):
-            raise ProgramRejected("for loops must iterate over range(...)", node.iter)
-        if not isinstance(node.target, ast.Name):
-            raise ProgramRejected("a for loop variable must be a plain name", node.target)
+        over_range = (isinstance(node.iter, ast.Call) and isinstance(node.iter.func, ast.Name)
+                      and node.iter.func.id == "range")
+        if not (over_range or isinstance(node.iter, (ast.List, ast.Tuple))):
+            raise ProgramRejected("for loops must iterate over range(...) or a literal list", node.iter)
+        if not (isinstance(node.target, ast.Name) or (
+                isinstance(node.target, ast.Tuple) and all(isinstance(e, ast.Name) for e in node.target.elts))):
+            raise ProgramRejected("a for loop variable must be a name or a tuple of names", node.target)
+        _check_target(node.target)
     elif isinstance(node, (ast.Assign, ast.AugAssign)):
         targets = node.targets if isinstance(node, ast.Assign) else [node.target]
         for target in targets:
@@ -332,7 +335,7 @@ class Interpreter:
 
     def _for(self, stmt: ast.For) -> None:
         for value in self._eval(stmt.iter):
-            self._vars[stmt.target.id] = value
+            self._assign(stmt.target, value)
             try:
                 self._block(stmt.body)
             except _Break:

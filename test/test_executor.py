@@ -40,6 +40,15 @@ else:
     assert result.skill_calls == 10
 
 
+def test_loop_over_a_literal_table_of_legs():
+    _, recorder, _ = run(
+        "for heading, dx, dy in [(90, 5, 0), (180, 0, 5)]:\n"
+        "    aw.set_yaw(heading)\n"
+        "    x, y, z = aw.get_drone_position()\n"
+        "    aw.fly_to([x + dx, y + dy, z])")
+    assert recorder.actions() == [[0, 0, 0, 90], [5, 0, 0, 0], [0, 0, 0, 90], [0, 5, 0, 0]]
+
+
 def test_list_item_assignment_unpacking_and_print():
     _, recorder, result = run(
         "x, y, z = aw.get_drone_position()\np = [x, y, z]\np[2] -= 2\naw.fly_to(p)\nprint(f'z={p[2]:.1f}', min(1, 2))")

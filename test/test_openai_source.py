@@ -1,41 +1,11 @@
 """The openai source and the corrective GSCE loop over real HTTP to a local llama_cpp.server."""
 import json
-import subprocess
-import sys
-import time
-import urllib.request
 
 import pytest
 
-from ro_slm_ros.config import DEFAULTS, model_choice
 from ro_slm_ros.evaluation.run import evaluate
 from ro_slm_ros.evaluation.sources import ChatEndpoint, ChatEndpointError, OpenAISource
 from ro_slm_ros.evaluation.suites import Task
-
-
-@pytest.fixture(scope="module")
-def server():
-    with __import__("socket").socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
-    process = subprocess.Popen(
-        [sys.executable, "-m", "llama_cpp.server", "--model", str(model_choice(DEFAULTS).path),
-         "--host", "127.0.0.1", "--port", str(port), "--n_threads", "2", "--n_ctx", "2048"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    base_url = f"http://127.0.0.1:{port}/v1"
-    deadline = time.monotonic() + 60
-    while True:
-        try:
-            urllib.request.urlopen(f"{base_url}/models", timeout=1).read()
-            break
-        except OSError:
-            if time.monotonic() > deadline or process.poll() is not None:
-                process.kill()
-                pytest.fail("llama_cpp.server did not start")
-            time.sleep(0.2)
-    yield base_url
-    process.terminate()
-    process.wait(timeout=10)
 
 
 def suite_file(tmp_path):
@@ -46,8 +16,8 @@ def suite_file(tmp_path):
     return str(path)
 
 
-def test_gsce_baseline_runs_end_to_end(server, tmp_path):
-    source = OpenAISource(ChatEndpoint(server, "smollm2"), max_tokens=200)
+def test_gsce_baseline_runs_end_to_end(chat_server, tmp_path):
+    source = OpenAISource(ChatEndpoint(chat_server, "smollm2"), max_tokens=200)
     results = evaluate([suite_file(tmp_path)], source, 1, tmp_path / "out")
     assert results["source"]["kind"] == "openai"
     assert results["suites"]["two"]["n"] == 2
@@ -55,8 +25,8 @@ def test_gsce_baseline_runs_end_to_end(server, tmp_path):
     assert all("generation failed" not in (row.get("error") or "") for row in results["suites"]["two"]["tasks"])
 
 
-def test_corrective_loop_generates_evaluates_and_refines(server):
-    source = OpenAISource(ChatEndpoint(server, "smollm2"), rounds=1, max_tokens=200)
+def test_corrective_loop_generates_evaluates_and_refines(chat_server):
+    source = OpenAISource(ChatEndpoint(chat_server, "smollm2"), rounds=1, max_tokens=200)
     task = Task("east", "Turn to face east.", [[0, 0, 0, 90]])
     generation = source.generate(task, 0)
     transcript = source.last_transcript

@@ -103,3 +103,27 @@ def test_empty_instruction_is_rejected_without_calling_the_model(graph):
     final = graph.wait_terminal(1, 5.0)[0]
     assert final["state"] == "rejected" and "empty instruction" in final["detail"]
     assert "generating" not in graph.states_of(final["id"])
+
+
+# Basic tasks that the shipped fine-tuned model flies correctly in `roslm eval` (results/ro_slm_sft).
+FINE_TUNED_BASIC = ("basic-04", "basic-12", "basic-20")
+
+
+def test_shipped_fine_tuned_model_flies_basic_tasks_end_to_end(graph):
+    from ro_slm_ros.evaluation.scoring import STRICT, score_actions
+    from ro_slm_ros.evaluation.suites import load_suite
+
+    def as_if_facing_north(actions, start_yaw_deg):
+        """Suite transitions start at yaw 0; the vehicle keeps the heading the previous task left."""
+        c, s = math.cos(math.radians(-start_yaw_deg)), math.sin(math.radians(-start_yaw_deg))
+        return [[dx * c - dy * s, dx * s + dy * c, dz, dyaw] for dx, dy, dz, dyaw in actions]
+
+    tasks = {task.id: task for task in load_suite("basic")[1]}
+    for number, task_id in enumerate(FINE_TUNED_BASIC, start=1):
+        task = tasks[task_id]
+        start_yaw = pose(graph)[3]
+        graph.instructions.publish(String(data=json.dumps({"id": task_id, "text": task.instruction})))
+        final = graph.wait_terminal(number, 120.0)[-1]
+        assert final["id"] == task_id and final["state"] == "done", final
+        flown = as_if_facing_north(final["actions"], start_yaw)
+        assert score_actions(flown, task.expected, STRICT).success, (task.instruction, start_yaw, flown)

@@ -1,0 +1,1 @@
+"""Stage 2: LoRA SFT (``sft``), GRPO with an execution reward (``grpo``) and GGUF export (``export``)."""

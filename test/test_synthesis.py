@@ -1,0 +1,143 @@
+"""roslm synth: execution-verified pairs, decontamination, plan-level splits, determinism, comments."""
+import io
+import json
+import random
+import tokenize
+
+import pytest
+
+from ro_slm_ros.cli import main
+from ro_slm_ros.synthesis.decontamination import Decontaminator
+from ro_slm_ros.synthesis.programs import compile_program, strip_comments, verify
+from ro_slm_ros.synthesis.run import Admission, SynthConfig, benchmark_instructions, synthesize
+from ro_slm_ros.synthesis.tasks import Move, Square, TakeOff, TaskSampler, SamplerConfig, Turn, expected_transitions
+
+
+def read(path):
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+def has_comment(code):
+    return any(t.type == tokenize.COMMENT for t in tokenize.generate_tokens(io.StringIO(code).readline))
+
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory):
+    out = tmp_path_factory.mktemp("synth")
+    stats = synthesize(SynthConfig(plans=300), out, seed=7, tokenizer=lambda text: text.split())
+    return out, stats
+
+
+def test_every_pair_reverifies_by_execution(dataset):
+    out, stats = dataset
+    rows = read(out / "train.jsonl") + read(out / "val.jsonl")
+    assert len(rows) == stats["pairs"]["train"] + stats["pairs"]["val"] > 600
+    for row in rows:
+        code = row["messages"][2]["content"]
+        assert verify(code, row["meta"]["plan"]).ok, (row["messages"][1]["content"], code)
+
+
+def test_wrong_code_fails_verification():
+    steps = (Turn(by=90), Move("body", "forward", 4))
+    plan = expected_transitions(steps)
+    assert plan == [[0, 0, 0, 90], [0, 4, 0, 0]]
+    assert verify(compile_program(steps), plan).ok
+    wrong = compile_program((Turn(by=90), Move("world", "forward", 4)))
+    assert not verify(wrong, plan).ok
+    assert "expected" in verify("aw.set_yaw(90)\n", plan).reason
+
+
+def test_square_families_compile_to_loops_that_match_the_benchmark_conventions():
+    # advanced-05: a clockwise square, facing the inside on each side
+    square = Square(("forward", "right", "backward", "left"), 5, heading="inside")
+    steps = (TakeOff(), Move("world", "up", 5), square)
+    assert expected_transitions(steps) == [
+        [0, 0, -5, 0], [0, 0, 0, 90], [5, 0, 0, 0], [0, 0, 0, 90], [0, 5, 0, 0], [0, 0, 0, 90],
+        [-5, 0, 0, 0], [0, 0, 0, 90], [0, -5, 0, 0]]
+    code = compile_program(steps)
+    assert "for heading, dx, dy in [(90, 5, 0), (180, 0, 5), (270, -5, 0), (0, 0, -5)]:" in code
+    assert verify(code, expected_transitions(steps)).ok
+
+
+def test_splits_are_by_plan_and_stats_report_what_the_issue_asks(dataset):
+    out, stats = dataset
+    train_plans = {repr(r["meta"]["plan"]) for r in read(out / "train.jsonl")}
+    val_plans = {repr(r["meta"]["plan"]) for r in read(out / "val.jsonl")}
+    assert val_plans and not train_plans & val_plans
+    assert stats["val_plans_in_train"] == 0
+    assert stats["verification"]["failed"] == 0 and stats["verification"]["checked"] >= 300
+    assert {"simple", "square", "figure-8"} <= set(stats["by_family"]["train"])
+    assert set(stats["by_wording"]["train"]) == {"plain", "augmented"}
+    assert stats["tokens"]["train"]["code"]["max"] > 0
+    assert stats["decontamination"]["benchmark_instructions"] == 128
+    assert stats["decontamination"]["kept_containment"]["max"] < 0.5
+    row = read(out / "train.jsonl")[0]
+    assert [m["role"] for m in row["messages"]] == ["system", "user", "assistant"]
+    assert set(row["meta"]) >= {"family", "complexity", "plan", "wording", "seed"}
+
+
+def test_same_seed_same_dataset_and_other_seed_differs(tmp_path):
+    config = SynthConfig(plans=60)
+    synthesize(config, tmp_path / "a", seed=3)
+    synthesize(config, tmp_path / "b", seed=3)
+    synthesize(config, tmp_path / "c", seed=4)
+    assert (tmp_path / "a" / "train.jsonl").read_bytes() == (tmp_path / "b" / "train.jsonl").read_bytes()
+    assert (tmp_path / "a" / "stats.json").read_text() == (tmp_path / "b" / "stats.json").read_text()
+    assert (tmp_path / "a" / "train.jsonl").read_bytes() != (tmp_path / "c" / "train.jsonl").read_bytes()
+
+
+def test_default_dataset_has_no_comment_and_keep_comments_has_them(dataset, tmp_path):
+    out, _ = dataset
+    codes = [r["messages"][2]["content"] for r in read(out / "train.jsonl")]
+    assert not any(has_comment(code) for code in codes)
+    commented = synthesize(SynthConfig(plans=40, keep_comments=True), tmp_path / "c", seed=1)
+    rows = read(tmp_path / "c" / "train.jsonl")
+    assert commented["pairs"]["train"] and all(has_comment(r["messages"][2]["content"]) for r in rows)
+    assert all(verify(r["messages"][2]["content"], r["meta"]["plan"]).ok for r in rows)
+
+
+def test_comment_stripping_keeps_code_and_strings():
+    source = "# start\nx = 1  # one\nprint('# not a comment')\n    # indented\n"
+    assert strip_comments(source) == "x = 1\nprint('# not a comment')\n"
+
+
+def test_decontamination_catches_a_planted_instruction_and_a_light_paraphrase():
+    admission = Admission(Decontaminator(benchmark_instructions()))
+    planted = "Turn 90 degrees clockwise, then fly 4 meters forward in the drone's body frame."  # basic-12
+    paraphrase = "Rotate 90° clockwise and then fly four metres forwards in the drone's body frame."
+    real_world = ("The drone is going to carry out an inspection flight above an empty parking lot. First, take "
+                  "off and ascend 5 meters in the world frame to reach a safe inspection height.")
+    novel = "Climb 7 m, face the local west, then slide 3 m to the right in the body frame."
+    assert not admission.admit(planted)
+    assert not admission.admit(paraphrase)
+    assert not admission.admit(real_world)
+    assert admission.admit(novel)
+    assert admission.excluded["exact"] == 1 and sum(admission.excluded.values()) == 3
+
+
+def test_sampler_respects_the_policies():
+    sampler = TaskSampler(SamplerConfig(), random.Random(0))
+    for _ in range(300):
+        spec = sampler.simple()
+        for step in spec.steps:
+            if isinstance(step, Move):
+                assert 3 <= step.distance <= 9
+            if isinstance(step, Turn) and step.by is not None:
+                assert step.by % 30 == 0
+        assert 1 <= len([s for s in spec.steps if isinstance(s, (Move, Turn))]) <= 5
+
+
+def test_unknown_setting_is_an_error(tmp_path):
+    path = tmp_path / "synth.yaml"
+    path.write_text("plans: 10\nwordings: 3\n")
+    with pytest.raises(ValueError, match="wordings"):
+        SynthConfig.load(path)
+
+
+def test_cli_writes_the_dataset_with_base_tokenizer_counts(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["synth", "--out", str(tmp_path / "d"), "--plans", "40", "--seed", "2"])
+    assert exit_info.value.code == 0
+    stats = json.loads((tmp_path / "d" / "stats.json").read_text())
+    assert stats["plans"] == 40 and stats["tokens"]["train"]["instruction"]["mean"] > 5
+    assert "train" in capsys.readouterr().out
