@@ -148,9 +148,9 @@ def train(config: SFTConfig) -> Path:
         torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
         optimizer.step()
         optimizer.zero_grad(set_to_none=True)
-        history.append({"step": step + 1, "loss": round(float(loss), 4), "tokens": int(mask.sum()),
+        history.append({"step": step + 1, "loss": round(float(loss.detach()), 4), "tokens": int(mask.sum()),
                         "lr": optimizer.param_groups[0]["lr"]})
-        progress.set_postfix(loss=f"{float(loss):.3f}")
+        progress.set_postfix(loss=f"{float(loss.detach()):.3f}")
         if (step + 1) % config.checkpoint_every == 0 or step + 1 == total_steps:
             model.save_pretrained(checkpoint)
             torch.save({"optimizer": optimizer.state_dict(), "step": step + 1, "history": history},
