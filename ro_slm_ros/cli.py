@@ -119,6 +119,7 @@ def evaluate(args: argparse.Namespace) -> int:
 
 def synth(args: argparse.Namespace) -> int:
     from .synthesis.run import SynthConfig, base_tokenizer, synthesize
+    from .training.common import base_gguf
 
     synth_config = SynthConfig.load(args.config)
     if args.keep_comments:
@@ -132,7 +133,7 @@ def synth(args: argparse.Namespace) -> int:
         teacher = Teacher(ChatEndpoint.from_env(args.teacher_url, args.teacher_model, args.teacher_api_key))
         if args.teacher_batches is not None:
             synth_config.teacher_batches = args.teacher_batches
-    tokenizer = base_tokenizer(config.model_choice(config.load_params(None)).path)
+    tokenizer = base_tokenizer(base_gguf(""))
     stats = synthesize(synth_config, args.out, args.seed, tokenizer, teacher)
     print(f"train {stats['pairs']['train']} pairs, val {stats['pairs']['val']} pairs from {stats['plans']} plans; "
           f"{stats['verification']['failed']} failed verification; "

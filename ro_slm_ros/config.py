@@ -7,15 +7,17 @@ from __future__ import annotations
 
 import importlib.util
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import yaml
 
 from .executor import ExecutionLimits
 from .preflight import SafetyLimits
 from .vehicles import Tolerance
+
+T = TypeVar("T")
 
 PACKAGE = "ro_slm_ros"
 
@@ -181,6 +183,14 @@ def model_choice(params: dict[str, Any]) -> ModelChoice:
                        resolve_model_file(lora) if lora else None,
                        params["model.prompt_style"] or shipped["prompt_style"])
 
+
+
+def settings_dataclass(cls: type[T], raw: dict[str, Any], what: str) -> T:
+    """``cls(**raw)`` for the YAML configs of synthesis and training; unknown keys are an error."""
+    unknown = set(raw) - {f.name for f in fields(cls)}
+    if unknown:
+        raise ValueError(f"unknown {what} settings: {sorted(unknown)}")
+    return cls(**raw)
 
 if __name__ == "__main__":
     print(render_params_yaml(), end="")

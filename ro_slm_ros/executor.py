@@ -144,7 +144,6 @@ def _check_node(node: ast.AST) -> None:
         if not (isinstance(node.target, ast.Name) or (
                 isinstance(node.target, ast.Tuple) and all(isinstance(e, ast.Name) for e in node.target.elts))):
             raise ProgramRejected("a for loop variable must be a name or a tuple of names", node.target)
-        _check_target(node.target)
     elif isinstance(node, (ast.Assign, ast.AugAssign)):
         targets = node.targets if isinstance(node, ast.Assign) else [node.target]
         for target in targets:

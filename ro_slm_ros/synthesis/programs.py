@@ -12,7 +12,7 @@ import tokenize
 from dataclasses import dataclass
 
 from ..evaluation.scoring import fly
-from .tasks import Land, Move, Square, Step, TakeOff, Turn, expected_transitions, square_leg_headings
+from .tasks import Land, Move, Square, Step, TakeOff, TaskSpec, Turn, square_leg_headings
 
 POSITION = "x, y, z = aw.get_drone_position()"
 YAW = "yaw = math.radians(aw.get_yaw())"
@@ -147,8 +147,9 @@ class Verification:
     reason: str = ""
 
 
-def _moved(action: list[float]) -> bool:
-    return any(abs(v) > 1e-6 for v in action)
+def moved_actions(actions: list[list[float]]) -> list[list[float]]:
+    """The transitions that changed the pose at all (a turn to the current heading does not)."""
+    return [a for a in actions if any(abs(v) > 1e-6 for v in a)]
 
 
 def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3) -> Verification:
@@ -156,7 +157,7 @@ def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3) ->
     flight = fly(source)
     if flight.error is not None:
         return Verification(False, f"program failed: {flight.error}")
-    actions = [a for a in flight.call_actions if _moved(a)]
+    actions = moved_actions(flight.call_actions)
     if len(actions) != len(expected):
         return Verification(False, f"{len(actions)} actions, expected {len(expected)}")
     for index, (action, want) in enumerate(zip(actions, expected)):
@@ -165,9 +166,9 @@ def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3) ->
     return Verification(True)
 
 
-def verified_program(steps: tuple[Step, ...], comments: bool) -> tuple[str, Verification]:
-    source = compile_program(steps, comments=True)
+def verified_program(spec: TaskSpec, comments: bool) -> tuple[str, Verification]:
+    source = compile_program(spec.steps, comments=True)
     if not comments:
         source = strip_comments(source)
-    return source, verify(source, expected_transitions(steps))
+    return source, verify(source, spec.transitions)
 

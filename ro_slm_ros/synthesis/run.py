@@ -6,19 +6,20 @@ import json
 import random
 import statistics
 from collections import Counter
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import yaml
 from tqdm import tqdm
 
+from ..config import settings_dataclass
 from ..evaluation.suites import BUILT_IN, load_suite
 from ..prompt import chat_messages
 from .decontamination import Decontaminator
 from .language import Realiser
 from .programs import verified_program
 from .teacher import Teacher
-from .tasks import MIN_ALTITUDE_M, SamplerConfig, TaskSampler, TaskSpec, expected_transitions, plan_key
+from .tasks import MIN_ALTITUDE_M, SamplerConfig, TaskSampler, TaskSpec, plan_key
 
 PROMPT_STYLE = "compact"
 
@@ -43,17 +44,14 @@ class SynthConfig:
         raw = yaml.safe_load(Path(path).read_text()) if path else {}
         raw = raw or {}
         sampler_raw = raw.pop("sampler", {}) or {}
-        known = {f.name for f in fields(SynthConfig)}
-        unknown = set(raw) - known | set(sampler_raw) - {f.name for f in fields(SamplerConfig)}
-        if unknown:
-            raise ValueError(f"unknown synthesis settings: {sorted(unknown)}")
         if "distance_m" in sampler_raw:
             sampler_raw["distance_m"] = tuple(sampler_raw["distance_m"])
         if "diagonal_angles_deg" in sampler_raw:
             sampler_raw["diagonal_angles_deg"] = tuple(sampler_raw["diagonal_angles_deg"])
         if "simple_actions" in sampler_raw:
             sampler_raw["simple_actions"] = {int(k): v for k, v in sampler_raw["simple_actions"].items()}
-        return SynthConfig(**raw, sampler=SamplerConfig(**sampler_raw))
+        sampler = settings_dataclass(SamplerConfig, sampler_raw, "synthesis sampler")
+        return settings_dataclass(SynthConfig, {**raw, "sampler": sampler}, "synthesis")
 
 
 def benchmark_instructions() -> dict[str, str]:
@@ -132,7 +130,7 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
     for plan_id, (key, specs) in enumerate(tqdm(plans.items(), desc="pairs", unit="plan")):
         split = "val" if is_val(key, config.val_fraction) else "train"
         for spec in specs:
-            code, verification = verified_program(spec.steps, config.keep_comments)
+            code, verification = verified_program(spec, config.keep_comments)
             if not verification.ok:
                 verification_failures.append({"plan": key, "family": spec.family, "reason": verification.reason})
                 continue
@@ -142,7 +140,7 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
                 if admission.admit(instruction):
                     rows[split].append(chat_row(instruction, code, {
                         "family": spec.family, "complexity": spec.complexity, "wording": source,
-                        "plan": expected_transitions(spec.steps), "plan_id": plan_id, "seed": seed}))
+                        "plan": spec.transitions, "plan_id": plan_id, "seed": seed}))
     teacher_stats = _teach(teacher, config, rows, admission, rng, seed, len(plans)) if teacher else None
     out.mkdir(parents=True, exist_ok=True)
     for split, items in rows.items():

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import random
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 from ..contract import GROUND_Z_M, body_to_world, wrap_delta, wrap_heading
 from ..vehicles.kinematic import BENCHMARK_START
@@ -112,9 +113,13 @@ class TaskSpec:
     steps: tuple[Step, ...]
     held_heading: float | None = None  # a fixed heading that the wording states once for a square
 
+    @cached_property
+    def transitions(self) -> list[list[float]]:
+        return expected_transitions(self.steps)
+
     def lowest_altitude_m(self) -> float:
         """Lowest height above ground along the plan, before any landing."""
-        transitions = expected_transitions(self.steps)
+        transitions = self.transitions
         if self.steps and isinstance(self.steps[-1], Land):
             transitions = transitions[:-1]
         z, highest_z = START_Z_M, START_Z_M
@@ -124,7 +129,7 @@ class TaskSpec:
         return GROUND_Z_M - highest_z
 
     def plan_key(self) -> str:
-        return plan_key(expected_transitions(self.steps))
+        return plan_key(self.transitions)
 
 
 def plan_key(plan: list[list[float]]) -> str:

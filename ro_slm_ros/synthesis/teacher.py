@@ -17,14 +17,13 @@ import re
 from collections import Counter
 from dataclasses import dataclass, field
 
-from ..evaluation.scoring import fly
 from ..evaluation.sources import ChatEndpoint, ChatEndpointError, OpenAISource
 from ..evaluation.suites import Task
-from ..executor import strip_code_fences
+from ..executor import ProgramError, ProgramRejected, SkillError, strip_code_fences
 from ..preflight import PlanRejected, SafetyLimits, check_plan, dry_run
 from ..vehicles.kinematic import BENCHMARK_START
 from .decontamination import normalise
-from .programs import strip_comments
+from .programs import moved_actions, strip_comments
 
 POLICIES = (
     "Move and rotate are the only actions.",
@@ -130,16 +129,17 @@ class Teacher:
         except (SyntaxError, ValueError):
             self._reject("code does not tokenize", generation.text)
             return None
-        flight = fly(code)
-        actions = [a for a in flight.call_actions if any(abs(v) > 1e-6 for v in a)]
-        if flight.error is not None:
-            self._reject("code fails in the simulator", flight.error)
+        try:
+            plan = dry_run(code, BENCHMARK_START)
+        except (ProgramRejected, ProgramError, SkillError) as err:
+            self._reject("code fails in the simulator", str(err))
             return None
+        actions = moved_actions([call.transition for call in plan.calls])
         if not actions:
             self._reject("code does not move the drone", code)
             return None
         try:
-            check_plan(dry_run(code, BENCHMARK_START), SafetyLimits())
+            check_plan(plan, SafetyLimits())
         except PlanRejected as err:
             self._reject("pre-flight limits", str(err))
             return None

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-from dataclasses import fields
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -19,11 +18,7 @@ def load_config(cls: type[T], path: Path | None, overrides: dict[str, Any] | Non
     """A dataclass config from YAML; unknown keys are an error."""
     raw = (yaml.safe_load(Path(path).read_text()) if path else None) or {}
     raw.update(overrides or {})
-    known = {f.name for f in fields(cls)}
-    unknown = set(raw) - known
-    if unknown:
-        raise ValueError(f"unknown {cls.__name__} settings: {sorted(unknown)}")
-    return cls(**raw)
+    return params_config.settings_dataclass(cls, raw, cls.__name__)
 
 
 def base_gguf(base: str) -> Path:

@@ -124,12 +124,11 @@ def hf_programs(adapter_dir: Path, base: str, instructions: list[str], prompt_st
     return programs
 
 
-def compare(adapter_dir: Path, base: str, gguf_model: Path, gguf_lora: Path | None, instructions: list[str],
+def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, instructions: list[str],
             prompt_style: str) -> dict:
-    """Same programs from HF and llama.cpp? Exact text and, where text differs, same flown actions."""
+    """Same programs from llama.cpp as the HF ``reference``? Exact text, and same flown actions."""
     from ..model import LlamaCppModel
 
-    reference = hf_programs(adapter_dir, base, instructions, prompt_style)
     model = LlamaCppModel(gguf_model, gguf_lora, prompt_style, temperature=0.0)
     rows = []
     for instruction, hf_code in zip(instructions, reference):
@@ -143,13 +142,14 @@ def compare(adapter_dir: Path, base: str, gguf_model: Path, gguf_lora: Path | No
 
 def export(adapter_dir: Path, base: str, out: Path, merge: str | None, check_instructions: list[str],
            prompt_style: str) -> dict:
-    work = CACHE / "export" / out.stem
-    work.mkdir(parents=True, exist_ok=True)
     report: dict = {"adapter": str(export_adapter(adapter_dir, base, out))}
-    report["check_adapter"] = compare(adapter_dir, base, base_gguf(base), out, check_instructions, prompt_style)
+    reference = hf_programs(adapter_dir, base, check_instructions, prompt_style)
+    report["check_adapter"] = compare(reference, base_gguf(base), out, check_instructions, prompt_style)
     if merge:
+        work = CACHE / "export" / out.stem
+        work.mkdir(parents=True, exist_ok=True)
         merged = export_merged(adapter_dir, base, out.with_name(f"{out.stem}-merged-{merge}.gguf"), work, merge)
         report["merged"] = str(merged)
-        report["check_merged"] = compare(adapter_dir, base, merged, None, check_instructions, prompt_style)
+        report["check_merged"] = compare(reference, merged, None, check_instructions, prompt_style)
     (out.with_suffix(".export.json")).write_text(json.dumps(report, indent=2) + "\n")
     return report
