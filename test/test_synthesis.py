@@ -141,3 +141,18 @@ def test_cli_writes_the_dataset_with_base_tokenizer_counts(tmp_path, capsys):
     stats = json.loads((tmp_path / "d" / "stats.json").read_text())
     assert stats["plans"] == 40 and stats["tokens"]["train"]["instruction"]["mean"] > 5
     assert "train" in capsys.readouterr().out
+
+
+def test_stats_do_not_depend_on_the_hash_seed(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    outputs = []
+    for hash_seed in ("1", "2"):
+        out = tmp_path / hash_seed
+        code = ("from pathlib import Path; from ro_slm_ros.synthesis.run import SynthConfig, synthesize; "
+                f"synthesize(SynthConfig(plans=200), Path({str(out)!r}), seed=5)")
+        subprocess.run([sys.executable, "-c", code], check=True, env={**os.environ, "PYTHONHASHSEED": hash_seed})
+        outputs.append((out / "stats.json").read_text())
+    assert outputs[0] == outputs[1]

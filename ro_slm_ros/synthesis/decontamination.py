@@ -72,9 +72,11 @@ class Decontaminator:
             return Overlap(exact[0], 1.0, 1.0, True)
         if not shared:
             return Overlap("", 0.0, 0.0, False)
-        key = max(shared, key=lambda k: shared[k])
-        union = len(grams | self._grams[key])
-        return Overlap(key, shared[key] / max(len(grams), 1), shared[key] / max(union, 1), False)
+        # Each figure is the worst over the benchmark; ties go to the first id, so runs agree whatever
+        # the hash seed (set iteration order) is.
+        jaccard = max(count / max(len(grams | self._grams[k]), 1) for k, count in shared.items())
+        key = min(shared, key=lambda k: (-shared[k], k))
+        return Overlap(key, shared[key] / max(len(grams), 1), jaccard, False)
 
     def contaminated(self, overlap: Overlap) -> str | None:
         """The reason a candidate is excluded, or None."""
