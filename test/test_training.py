@@ -57,6 +57,25 @@ def test_sft_trains_checkpoints_and_resumes(tiny_sft):
     assert second["val_loss"] is not None
 
 
+def test_a_second_sft_stage_starts_from_the_first_stage_adapter(tiny_sft):
+    import torch
+    from safetensors.torch import load_file
+
+    from ro_slm_ros.training.sft import SFTConfig, train
+
+    root, _, _ = tiny_sft
+    stage1 = root / "sft" / "adapter"
+    # at learning rate 0 a second stage must hand back exactly the weights it started from
+    stage2 = train(load_config(SFTConfig, None, {
+        "dataset": str(root / "data"), "out": str(root / "stage2"), "init_adapter": str(stage1),
+        "learning_rate": 0.0, "max_train_examples": 4, "batch_size": 4, "val_examples": 0, "max_length": 384}))
+    before = load_file(stage1 / "adapter_model.safetensors")
+    after = load_file(stage2 / "adapter_model.safetensors")
+    assert before.keys() == after.keys()
+    assert any("lora_B" in name and before[name].abs().sum() > 0 for name in before)  # not a fresh LoRA
+    assert all(torch.equal(before[name], after[name]) for name in before)
+
+
 def test_grpo_runs_from_the_sft_adapter(tiny_sft):
     from ro_slm_ros.training.grpo import GRPOConfig, train
 

@@ -1,9 +1,13 @@
 """Ground-truth code (F2): task specs compiled to one canonical program style, verified by execution.
 
-The style: ``import math`` first, then one block per step, positions read right before each move, body-frame offsets turned
-into world offsets with the current yaw at run time, absolute ``set_yaw`` for stated headings and
-relative ``set_yaw(aw.get_yaw() +/- a)`` for turns, and each square as one loop over a table of its
-legs.
+The style: ``import math`` first, then one block per step, positions read right before each move,
+absolute ``set_yaw`` for stated headings and relative ``set_yaw(aw.get_yaw() +/- a)`` for turns.
+The style is chosen so that a small model copies fixed text and only fills in numbers and signs:
+
+* every body-frame move is the same line, ``BODY_TARGET``, after ``forward, right, up = ...``;
+* each square is one loop over a table of its world (or body) legs, and a square that turns to a
+  heading on each leg computes it from the leg, ``atan2(dy, dx)`` plus 0, 180 or +/-90 degrees for
+  the travel, opposite and inside rules, instead of listing four headings.
 """
 from __future__ import annotations
 
@@ -12,25 +16,23 @@ import tokenize
 from dataclasses import dataclass
 
 from ..evaluation.scoring import fly
-from .tasks import Land, Move, Square, Step, TakeOff, TaskSpec, Turn, square_leg_headings
+from ..contract import wrap_delta
+from .tasks import HEADINGS, Land, Move, Square, Step, TakeOff, TaskSpec, Turn
 
 POSITION = "x, y, z = aw.get_drone_position()"
 YAW = "yaw = math.radians(aw.get_yaw())"
-BODY_TARGET = "aw.fly_to([x + {f} * math.cos(yaw) - {r} * math.sin(yaw), y + {f} * math.sin(yaw) + {r} * math.cos(yaw), z])"
+BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), "
+               "y + forward * math.sin(yaw) + right * math.cos(yaw), z - up])")
+LEG_HEADING = "math.degrees(math.atan2(dy, dx))"
+HEADING_OFFSET = {"travel": "", "opposite": " + 180", "inside-clockwise": " + 90", "inside-counterclockwise": " - 90"}
 
 
 def _term(base: str, amount: str, sign: int) -> str:
     return f"{base} + {amount}" if sign > 0 else f"{base} - {amount}"
 
 
-def _body_xy(direction: str, amount: str) -> tuple[str, str]:
-    """World x and y expressions for ``amount`` m in a body direction at heading ``yaw``."""
-    return {
-        "forward": (f"x + {amount} * math.cos(yaw)", f"y + {amount} * math.sin(yaw)"),
-        "backward": (f"x - {amount} * math.cos(yaw)", f"y - {amount} * math.sin(yaw)"),
-        "right": (f"x - {amount} * math.sin(yaw)", f"y + {amount} * math.cos(yaw)"),
-        "left": (f"x + {amount} * math.sin(yaw)", f"y - {amount} * math.cos(yaw)"),
-    }[direction]
+def _signed(amount: str, sign: int) -> str:
+    return amount if sign > 0 else f"-{amount}"
 
 
 def _world_xy(direction: str, amount: str) -> tuple[str, str]:
@@ -42,20 +44,28 @@ def _heading(deg: float) -> str:
     return f"{deg:g}"
 
 
+def _body_offset_exprs(move: Move) -> tuple[str, str, str]:
+    """``forward, right, up`` expressions for a body-frame move."""
+    d = str(move.distance)
+    horizontal = d
+    up = "0"
+    if move.angle is not None:
+        horizontal = f"{d} * math.cos(math.radians({move.angle}))"
+        up = _signed(f"{d} * math.sin(math.radians({move.angle}))", 1 if move.vertical == "up" else -1)
+    forward = right = "0"
+    if move.direction in ("forward", "backward"):
+        forward = _signed(horizontal, 1 if move.direction == "forward" else -1)
+    else:
+        right = _signed(horizontal, 1 if move.direction == "right" else -1)
+    return forward, right, up
+
+
 def _move_lines(move: Move) -> list[str]:
     d = str(move.distance)
     if move.direction in ("up", "down"):
         return [POSITION, f"aw.fly_to([x, y, {_term('z', d, -1 if move.direction == 'up' else 1)}])"]
-    if move.angle is not None:
-        vertical_sign = -1 if move.vertical == "up" else 1
-        part = "side" if move.plane == "YZ" else "ahead"
-        x_expr, y_expr = _body_xy(move.direction, part)
-        return [POSITION, YAW, f"angle = math.radians({move.angle})",
-                f"{part} = {d} * math.cos(angle)",
-                f"aw.fly_to([{x_expr}, {y_expr}, {_term('z', f'{d} * math.sin(angle)', vertical_sign)}])"]
     if move.frame == "body":
-        x_expr, y_expr = _body_xy(move.direction, d)
-        return [POSITION, YAW, f"aw.fly_to([{x_expr}, {y_expr}, z])"]
+        return [POSITION, YAW, f"forward, right, up = {', '.join(_body_offset_exprs(move))}", BODY_TARGET]
     x_expr, y_expr = _world_xy(move.direction, d)
     return [POSITION, f"aw.fly_to([{x_expr}, {y_expr}, z])"]
 
@@ -71,19 +81,23 @@ def _square_lines(square: Square) -> list[str]:
         return ["for side in range(4):",
                 "    if side > 0:",
                 f"        aw.set_yaw(aw.get_yaw() {sign} 90)",
-                f"    {POSITION}", f"    {YAW}",
-                f"    aw.fly_to([x + {side} * math.cos(yaw), y + {side} * math.sin(yaw), z])"]
+                f"    {POSITION}", f"    {YAW}", f"    forward, right, up = {side}, 0, 0", f"    {BODY_TARGET}"]
     offsets = [_leg_offset(leg, square.side) for leg in square.legs]
     if square.frame == "body":
         table = ", ".join(f"({f}, {r})" for f, r in offsets)
-        return [YAW, f"for f, r in [{table}]:", f"    {POSITION}", f"    {BODY_TARGET.format(f='f', r='r')}"]
-    headings = square_leg_headings(square)
-    if headings[0] is None:
-        table = ", ".join(f"({dx}, {dy})" for dx, dy in offsets)
-        return [f"for dx, dy in [{table}]:", f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
-    table = ", ".join(f"({_heading(h)}, {dx}, {dy})" for h, (dx, dy) in zip(headings, offsets))
-    return [f"for heading, dx, dy in [{table}]:", "    aw.set_yaw(heading)", f"    {POSITION}",
-            "    aw.fly_to([x + dx, y + dy, z])"]
+        return [YAW, "up = 0", f"for forward, right in [{table}]:", f"    {POSITION}", f"    {BODY_TARGET}"]
+    table = ", ".join(f"({dx}, {dy})" for dx, dy in offsets)
+    lines = [f"for dx, dy in [{table}]:"]
+    if square.heading != "none":
+        lines.append(f"    aw.set_yaw({LEG_HEADING}{HEADING_OFFSET[_heading_rule(square)]})")
+    return lines + [f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
+
+
+def _heading_rule(square: Square) -> str:
+    if square.heading != "inside":
+        return square.heading
+    first, second = (HEADINGS[leg] for leg in square.legs[:2])
+    return "inside-clockwise" if wrap_delta(second - first) > 0 else "inside-counterclockwise"
 
 
 def _turn_lines(turn: Turn) -> list[str]:

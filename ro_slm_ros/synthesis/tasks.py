@@ -192,7 +192,7 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
 
 @dataclass
 class SamplerConfig:
-    distance_m: tuple[int, int] = (3, 9)
+    distance_m: tuple[int, int] = (3, 9)  # the paper's policy
     turn_step_deg: int = 30
     diagonal_angles_deg: tuple[int, ...] = (30, 45, 60)
     simple_actions: dict[int, float] = field(default_factory=lambda: {1: 0.15, 2: 0.35, 3: 0.2, 4: 0.15, 5: 0.15})

@@ -25,6 +25,7 @@ class SFTConfig:
     dataset: str = "data/synth"
     out: str = "runs/sft"
     base: str = ""
+    init_adapter: str = ""  # continue from this PEFT adapter (a second stage) instead of a fresh LoRA
     prompt_style: str = "compact"
     rank: int = 16
     alpha: int = 32
@@ -122,8 +123,9 @@ def train(config: SFTConfig) -> Path:
         schedule += batches_by_length(train_set, config.batch_size, rng)
     schedule = schedule[:total_steps]
 
-    if (checkpoint / "adapter_config.json").is_file():
-        model = PeftModel.from_pretrained(model, checkpoint, is_trainable=True)
+    resume_from = checkpoint if (checkpoint / "adapter_config.json").is_file() else config.init_adapter
+    if resume_from:
+        model = PeftModel.from_pretrained(model, resume_from, is_trainable=True)
     else:
         model = get_peft_model(model, LoraConfig(r=config.rank, lora_alpha=config.alpha, lora_dropout=config.dropout,
                                                  target_modules=config.target_modules, task_type="CAUSAL_LM"))
