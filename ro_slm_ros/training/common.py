@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -37,6 +38,34 @@ def load_base(base: str, dtype=None):
     tokenizer = AutoTokenizer.from_pretrained(path.parent, gguf_file=path.name)
     model = AutoModelForCausalLM.from_pretrained(path.parent, gguf_file=path.name, dtype=dtype or torch.float32)
     return model, tokenizer
+
+
+def start_run(config) -> tuple[Path, Path]:
+    """Seed and threads from the config, ``out/config.json`` written; returns ``out`` and its checkpoint folder."""
+    import torch
+
+    torch.manual_seed(config.seed)
+    torch.set_num_threads(config.threads)
+    out = Path(config.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "config.json").write_text(json.dumps(asdict(config), indent=2) + "\n")
+    return out, out / "checkpoint"
+
+
+def resumable_optimizer(model, learning_rate: float, checkpoint: Path):
+    """AdamW over the trainable weights, restored from ``checkpoint/state.pt`` if there is one.
+
+    Returns the optimizer, the step to start from, the history so far and the saved state (or None).
+    """
+    import torch
+
+    optimizer = torch.optim.AdamW([p for p in model.parameters() if p.requires_grad], lr=learning_rate,
+                                  weight_decay=0.0)
+    if not (checkpoint / "state.pt").is_file():
+        return optimizer, 0, [], None
+    state = torch.load(checkpoint / "state.pt", weights_only=False)
+    optimizer.load_state_dict(state["optimizer"])
+    return optimizer, state["step"], state["history"], state
 
 
 def prompt_ids(tokenizer, instruction: str, prompt_style: str) -> list[int]:

@@ -12,13 +12,13 @@ import json
 import random
 import statistics
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from tqdm import tqdm
 
 from ..evaluation.sources import ChatEndpoint
-from .common import load_base, pair_of, prompt_ids, read_jsonl, write_curve
+from .common import load_base, pair_of, prompt_ids, read_jsonl, resumable_optimizer, start_run, write_curve
 from .rewards import JudgeReward, execution_reward
 
 
@@ -72,24 +72,14 @@ def train(config: GRPOConfig) -> Path:
     import torch
     from peft import PeftModel
 
-    torch.manual_seed(config.seed)
-    torch.set_num_threads(config.threads)
-    out = Path(config.out)
-    checkpoint = out / "checkpoint"
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "config.json").write_text(json.dumps(asdict(config), indent=2) + "\n")
+    out, checkpoint = start_run(config)
     reward_fn, judge = make_reward(config)
 
     model, tokenizer = load_base(config.base)
     start_from = checkpoint if (checkpoint / "adapter_config.json").is_file() else Path(config.adapter)
     model = PeftModel.from_pretrained(model, start_from, is_trainable=True)
-    optimizer = torch.optim.AdamW([p for p in model.parameters() if p.requires_grad], lr=config.learning_rate,
-                                  weight_decay=0.0)
-    start_step, history = 0, []
-    if (checkpoint / "state.pt").is_file():
-        state = torch.load(checkpoint / "state.pt", weights_only=False)
-        optimizer.load_state_dict(state["optimizer"])
-        start_step, history = state["step"], state["history"]
+    optimizer, start_step, history, state = resumable_optimizer(model, config.learning_rate, checkpoint)
+    if state is not None:
         torch.set_rng_state(state["torch_rng"])
 
     prompts = pick_prompts(read_jsonl(Path(config.dataset) / "train.jsonl"), config, random.Random(config.seed))

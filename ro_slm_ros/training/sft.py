@@ -10,12 +10,12 @@ import json
 import math
 import random
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from tqdm import tqdm
 
-from .common import IGNORE, encode_pair, load_base, pair_of, read_jsonl, write_curve
+from .common import IGNORE, encode_pair, load_base, pair_of, read_jsonl, resumable_optimizer, start_run, write_curve
 
 PAD_MULTIPLE = 32
 
@@ -100,12 +100,7 @@ def train(config: SFTConfig) -> Path:
     import torch
     from peft import LoraConfig, PeftModel, get_peft_model
 
-    torch.manual_seed(config.seed)
-    torch.set_num_threads(config.threads)
-    out = Path(config.out)
-    checkpoint = out / "checkpoint"
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "config.json").write_text(json.dumps(asdict(config), indent=2) + "\n")
+    out, checkpoint = start_run(config)
 
     model, tokenizer = load_base(config.base)
     pad_id = tokenizer.pad_token_id if tokenizer.pad_token_id is not None else tokenizer.eos_token_id
@@ -129,13 +124,7 @@ def train(config: SFTConfig) -> Path:
     else:
         model = get_peft_model(model, LoraConfig(r=config.rank, lora_alpha=config.alpha, lora_dropout=config.dropout,
                                                  target_modules=config.target_modules, task_type="CAUSAL_LM"))
-    optimizer = torch.optim.AdamW([p for p in model.parameters() if p.requires_grad], lr=config.learning_rate,
-                                  weight_decay=0.0)
-    start_step, history = 0, []
-    if (checkpoint / "state.pt").is_file():
-        state = torch.load(checkpoint / "state.pt", weights_only=False)
-        optimizer.load_state_dict(state["optimizer"])
-        start_step, history = state["step"], state["history"]
+    optimizer, start_step, history, _ = resumable_optimizer(model, config.learning_rate, checkpoint)
 
     model.train()
     progress = tqdm(range(start_step, total_steps), initial=start_step, total=total_steps, desc="sft", unit="step")
