@@ -55,21 +55,25 @@ def test_square_families_compile_to_loops_that_match_the_benchmark_conventions()
         [0, 0, -5, 0], [0, 0, 0, 90], [5, 0, 0, 0], [0, 0, 0, 90], [0, 5, 0, 0], [0, 0, 0, 90],
         [-5, 0, 0, 0], [0, 0, 0, 90], [0, -5, 0, 0]]
     code = compile_program(steps)
-    assert "for dx, dy in [(5, 0), (0, 5), (-5, 0), (0, -5)]:" in code
-    assert "aw.set_yaw(math.degrees(math.atan2(dy, dx)) + 90)" in code
+    assert "legs = [(5, 0), (0, 5), (-5, 0), (0, -5)]" in code
+    assert "aw.set_yaw(math.degrees(math.atan2(next_dy, next_dx)))" in code
     assert verify(code, expected_transitions(steps)).ok
 
 
-def test_leg_headings_are_computed_from_each_leg_for_every_rule_and_turning_sense():
-    leg_heading = "aw.set_yaw(math.degrees(math.atan2(dy, dx))"
-    for legs, inside in ((("forward", "right", "backward", "left"), " + 90"),
-                         (("right", "forward", "left", "backward"), " - 90"),
-                         (("backward", "left", "forward", "right"), " + 90")):
-        for rule, offset in (("travel", ""), ("opposite", " + 180"), ("inside", inside)):
+def test_leg_headings_are_one_fixed_line_per_rule_whatever_the_turning_sense():
+    heading_line = {"travel": "aw.set_yaw(math.degrees(math.atan2(dy, dx)))",
+                    "opposite": "aw.set_yaw(math.degrees(math.atan2(dy, dx)) + 180)",
+                    "inside": "aw.set_yaw(math.degrees(math.atan2(next_dy, next_dx)))"}
+    clockwise = ("forward", "right", "backward", "left")
+    counterclockwise = ("right", "forward", "left", "backward")
+    for legs in (clockwise, counterclockwise, ("backward", "left", "forward", "right")):
+        for rule, line in heading_line.items():
             steps = (TakeOff(), Move("world", "up", 5), Square(legs, 6, heading=rule))
             code = compile_program(steps)
-            assert f"    {leg_heading}{offset})\n" in code, code
+            assert f"    {line}\n" in code, code
             assert verify(code, expected_transitions(steps)).ok, code
+    inside = [compile_program((Square(legs, 6, heading="inside"),)) for legs in (clockwise, counterclockwise)]
+    assert [code.count("set_yaw") for code in inside] == [1, 1]
 
 
 def test_splits_are_by_plan_and_stats_report_what_the_issue_asks(dataset):

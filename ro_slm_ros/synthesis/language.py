@@ -29,7 +29,7 @@ COMPASS_WORDS = {"north": ("north", "northward", "to the north", "due north"),
                  "east": ("east", "eastward", "to the east", "due east"),
                  "west": ("west", "westward", "to the west", "due west")}
 GERUNDS = {"fly": "flying", "move": "moving", "go": "going", "travel": "traveling", "head": "heading",
-           "proceed": "proceeding", "climb": "climbing", "ascend": "ascending", "rise": "rising",
+           "proceed": "proceeding", "translate": "translating", "align": "aligning", "climb": "climbing", "ascend": "ascending", "rise": "rising",
            "gain": "gaining", "descend": "descending", "drop": "dropping", "lower": "lowering",
            "sink": "sinking", "turn": "turning", "rotate": "rotating", "yaw": "yawing", "face": "facing",
            "point": "pointing", "orient": "orienting", "make": "making", "do": "doing", "set": "setting",
@@ -57,13 +57,20 @@ OPENERS = (
     "Please carry out a short inspection flight over {site}.", "Our team is inspecting {site} today.",
     "Time for the weekly check of {site}.", "A client asked for aerial photos of {site}.",
     "Let's do a routine patrol of {site}.", "The maintenance crew wants a look at {site}.",
-    "You will survey {site} for damage.",
+    "You will survey {site} for damage.", "Inspect {site}.", "Conduct a short inspection of {site}.",
+    "Perform a survey flight around {site}.", "Carry out a quick check of {site}.",
 )
 CLOSERS = ("Keep the flight smooth.", "Fly steadily and keep the camera recording.", "Thanks!",
            "Hold steady at the end so the crew can review the footage.", "Take it slow near {thing}.",
            "Keep the camera on during the whole flight.", "")
 MOVE_PURPOSES = ("to get a better view of {thing}", "to scan {thing}", "to line up with {thing}",
-                 "to check {thing}", "to reach the next section", "to photograph {thing}", "to cover the area")
+                 "to check {thing}", "to reach the next section", "to photograph {thing}", "to cover the area",
+                 "to increase the distance from {thing}", "to scan along {thing}", "to shift over to the next lane",
+                 "to advance to the next inspection point")
+HOLD_PHRASES = ("while keeping the same heading", "keeping the same orientation", "without changing the heading",
+                "while holding altitude and heading")
+DIAGONAL_PURPOSES = ("to reach the upper corner of {thing}", "to follow the slanted edge of {thing}",
+                     "to image the corner joint of {thing}", "so the camera can see the edge of {thing}")
 CLIMB_PURPOSES = ("to reach a safe inspection height", "to clear the obstacles", "to get above {thing}",
                   "to gain a wider view")
 TURN_PURPOSES = ("to point the camera at {thing}", "so the camera looks at {thing}", "to line up with {thing}",
@@ -121,14 +128,20 @@ class Realiser:
             clause = self._vertical(move)
         else:
             verb = self.pick(("shift", "move", "slide", "reposition")) if shift else \
-                self.pick(("fly", "fly", "move", "go", "travel", "head", "proceed"))
+                self.pick(("fly", "fly", "move", "go", "travel", "head", "proceed", "translate"))
             where = self.direction(move.direction, move.frame, move.compass_words)
             dist = self.length(move.distance)
             template = self.pick(("{v} {d} {w}", "{v} {w} {d}", "{v} {w} for {d}", "{v} {d} {w}"))
             if where.startswith("to the ") and template == "{v} {w} for {d}":
                 template = "{v} {d} {w}"
             clause = template.format(v=verb, d=dist, w=where)
-        return f"{clause} {frame}" if frame else clause
+        return self.framed(clause, frame)
+
+    def framed(self, clause: str, frame: str) -> str:
+        """The frame said after the clause, or (a third of the time) before it."""
+        if not frame:
+            return clause
+        return f"{frame}, {clause}" if self.chance(0.33) else f"{clause} {frame}"
 
     def _vertical(self, move: Move) -> str:
         dist = self.length(move.distance)
@@ -158,9 +171,19 @@ class Realiser:
             f"move diagonally {vertical} and {AXIS_WORDS[horizontal][0]} at {angle} {above} the horizontal for {dist}, {frame_plane}",
             f"head {corner} at an angle of {angle} to the horizontal and cover {dist}, {frame_plane}",
             f"fly a {self.length_adjective(move.distance)} diagonal, {angle} {above} horizontal, going {AXIS_WORDS[horizontal][0]} and {vertical}, {frame_plane}",
+            f"{frame_plane}, fly {dist} in the {corner} direction at an angle of {angle} from the horizontal axis",
+            f"fly in the {corner} direction {frame_plane} at {angle} from the horizontal axis for a distance of {dist}",
+            f"{frame_plane}, move in the {corner} direction, keeping a {int(move.angle)}-degree angle to the horizontal, for {dist}",
         ))
 
-    def turn(self, turn: Turn) -> str:
+    def turn(self, turn: Turn, framed: bool = False) -> str:
+        clause = self._turn(turn)
+        if not framed or not self.chance(0.4):
+            return clause
+        frame = self.frame("world" if turn.to is not None or self.chance(0.5) else "body")
+        return f"{frame}, {clause}"
+
+    def _turn(self, turn: Turn) -> str:
         if turn.to is not None:
             if turn.as_heading_number:
                 angle = self.degrees(turn.to) if turn.to else "0 degrees"
@@ -170,18 +193,23 @@ class Realiser:
             local = self.pick(("", "", "the local ", "the "))
             return self.pick((f"turn to face {local}{name}", f"face {local}{name}", f"yaw to face {local}{name}",
                               f"point the nose {name}", f"rotate until the drone faces {local}{name}",
-                              f"orient the drone toward the {name}", f"turn toward the {name}"))
+                              f"orient the drone toward the {name}", f"turn toward the {name}",
+                              f"yaw the drone until its nose points toward {local}{name}",
+                              f"rotate so that the nose points {name}", f"align the drone to face {local}{name}",
+                              f"turn until the front of the drone faces {local}{name}"))
         amount = abs(turn.by)
         clockwise = turn.by > 0
         if amount == 180 and self.chance(0.5):
             return self.pick(("turn around", "rotate 180 degrees", "do a 180-degree turn", "rotate 180°",
-                              "spin around to face the other way"))
+                              "spin around to face the other way", "rotate 180 degrees to face the opposite direction",
+                              "turn around to face the way it came"))
         spin = self.pick(("clockwise", "clockwise", "to the right")) if clockwise else \
             self.pick(("counterclockwise", "counter-clockwise", "anticlockwise", "to the left"))
         side = "right" if clockwise else "left"
         angle = self.degrees(amount)
         return self.pick((f"turn {angle} {spin}", f"rotate {spin} by {angle}", f"yaw {angle} {spin}",
-                          f"turn {side} {angle}", f"rotate {angle} {spin}", f"turn {side} by {angle}"))
+                          f"turn {side} {angle}", f"rotate {angle} {spin}", f"turn {side} by {angle}",
+                          f"yaw the drone {angle} {spin}", f"rotate the drone {angle} {spin}"))
 
     def clause(self, step: Step, force_frame: bool = False) -> str:
         if isinstance(step, TakeOff):
@@ -189,7 +217,7 @@ class Realiser:
         if isinstance(step, Land):
             return self.pick(("land", "land the drone", "touch down"))
         if isinstance(step, Turn):
-            return self.turn(step)
+            return self.turn(step, framed=force_frame)
         return self.move(step, force_frame)
 
     # joining clauses ---------------------------------------------------------------------------
@@ -253,15 +281,21 @@ class Realiser:
                        f"keep the nose pointed along the direction of travel{scope}",
                        f"the drone should always face where it is going{scope}",
                        f"orient the drone to the flying direction{scope}",
-                       f"keep the heading aligned with the direction of motion on every side{scope}"),
+                       f"keep the heading aligned with the direction of motion on every side{scope}",
+                       f"make sure the drone is oriented in the flying direction{scope}",
+                       f"keep the drone's nose pointed in the direction of motion along each side{scope}"),
             "opposite": (f"keep the drone facing opposite to the direction of travel{scope}",
                          f"fly each side tail first, facing away from the direction of motion{scope}",
                          f"make sure the drone is oriented opposite to the way it moves{scope}",
-                         f"point the nose backward relative to the flying direction{scope}"),
+                         f"point the nose backward relative to the flying direction{scope}",
+                         f"make sure the drone is oriented against the flying direction{scope}",
+                         f"keep the drone's tail pointed in the direction of motion along each side{scope}"),
             "inside": (f"on each side, face perpendicular to the direction of motion, toward the inside of the square{scope}",
                        f"keep the nose pointing into the square, perpendicular to each side, to examine the area{scope}",
                        f"to inspect the enclosed area, yaw so the drone faces the interior of the square on every side{scope}",
-                       f"orient the drone perpendicular to its moving direction so it looks at the inner area{scope}"),
+                       f"orient the drone perpendicular to its moving direction so it looks at the inner area{scope}",
+                       f"make sure the drone is oriented perpendicular to the flying direction, toward the inside{scope}",
+                       f"keep the drone's heading perpendicular to the direction of motion on each side so the camera looks into the square{scope}"),
             "none": (f"keep the heading unchanged{scope}", f"do not rotate while flying the square{scope}",
                      f"hold the current heading{scope}"),
         }[rule]
@@ -362,8 +396,12 @@ class Realiser:
                     text = self.clause(step, force)
                 if scenario and self.chance(0.35) and not isinstance(step, (TakeOff, Land)):
                     purposes = TURN_PURPOSES if isinstance(step, Turn) else \
+                        DIAGONAL_PURPOSES if step.angle is not None else \
                         CLIMB_PURPOSES if step.direction == "up" else MOVE_PURPOSES
                     text += " " + self.pick(purposes).format(thing=scenario)
+                if scenario and isinstance(step, Move) and step.angle is None and step.direction not in ("up", "down") \
+                        and self.chance(0.2):
+                    text += ", " + self.pick(HOLD_PHRASES)
                 pieces.append(("simple", text))
             index += 1
         return pieces

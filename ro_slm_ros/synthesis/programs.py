@@ -6,8 +6,10 @@ The style is chosen so that a small model copies fixed text and only fills in nu
 
 * every body-frame move is the same line, ``BODY_TARGET``, after ``forward, right, up = ...``;
 * each square is one loop over a table of its world (or body) legs, and a square that turns to a
-  heading on each leg computes it from the leg, ``atan2(dy, dx)`` plus 0, 180 or +/-90 degrees for
-  the travel, opposite and inside rules, instead of listing four headings.
+  heading on each leg computes it instead of listing four headings: ``atan2(dy, dx)`` of the leg
+  for the travel rule, plus 180 degrees for the opposite rule, and ``atan2`` of the *next* leg for
+  the inside rule. The next leg of a square always points into it, so that rule needs no turning
+  sense (clockwise or not) to be worked out from the legs.
 """
 from __future__ import annotations
 
@@ -16,15 +18,13 @@ import tokenize
 from dataclasses import dataclass
 
 from ..evaluation.scoring import fly
-from ..contract import wrap_delta
-from .tasks import HEADINGS, Land, Move, Square, Step, TakeOff, TaskSpec, Turn
+from .tasks import Land, Move, Square, Step, TakeOff, TaskSpec, Turn
 
 POSITION = "x, y, z = aw.get_drone_position()"
 YAW = "yaw = math.radians(aw.get_yaw())"
 BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), "
                "y + forward * math.sin(yaw) + right * math.cos(yaw), z - up])")
-LEG_HEADING = "math.degrees(math.atan2(dy, dx))"
-HEADING_OFFSET = {"travel": "", "opposite": " + 180", "inside-clockwise": " + 90", "inside-counterclockwise": " - 90"}
+LEG_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "opposite": "math.degrees(math.atan2(dy, dx)) + 180"}
 
 
 def _term(base: str, amount: str, sign: int) -> str:
@@ -87,17 +87,15 @@ def _square_lines(square: Square) -> list[str]:
         table = ", ".join(f"({f}, {r})" for f, r in offsets)
         return [YAW, "up = 0", f"for forward, right in [{table}]:", f"    {POSITION}", f"    {BODY_TARGET}"]
     table = ", ".join(f"({dx}, {dy})" for dx, dy in offsets)
+    fly_leg = [f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
+    if square.heading == "inside":
+        return [f"legs = [{table}]", "for side in range(4):", "    dx, dy = legs[side]",
+                "    next_dx, next_dy = legs[(side + 1) % 4]",
+                "    aw.set_yaw(math.degrees(math.atan2(next_dy, next_dx)))"] + fly_leg
     lines = [f"for dx, dy in [{table}]:"]
     if square.heading != "none":
-        lines.append(f"    aw.set_yaw({LEG_HEADING}{HEADING_OFFSET[_heading_rule(square)]})")
-    return lines + [f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
-
-
-def _heading_rule(square: Square) -> str:
-    if square.heading != "inside":
-        return square.heading
-    first, second = (HEADINGS[leg] for leg in square.legs[:2])
-    return "inside-clockwise" if wrap_delta(second - first) > 0 else "inside-counterclockwise"
+        lines.append(f"    aw.set_yaw({LEG_HEADING[square.heading]})")
+    return lines + fly_leg
 
 
 def _turn_lines(turn: Turn) -> list[str]:
