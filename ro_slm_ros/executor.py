@@ -79,6 +79,7 @@ BUILTINS: dict[str, Callable[..., Any]] = {
     "max": max,
     "len": len,
     "range": range,
+    "reversed": None,  # handled by the interpreter: lists and tuples only, returns a list
     "print": None,  # handled by the interpreter: output goes to ProgramRun.output
 }
 RESERVED_NAMES = frozenset({"aw", "math", *BUILTINS, "True", "False", "None"})
@@ -88,7 +89,7 @@ _ALLOWED_NODES: frozenset[type] = frozenset({
     ast.Continue, ast.Import, ast.alias,
     ast.Constant, ast.Name, ast.Load, ast.Store, ast.List, ast.Tuple, ast.Subscript,
     ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare, ast.IfExp, ast.Call, ast.Attribute,
-    ast.JoinedStr, ast.FormattedValue,
+    ast.JoinedStr, ast.FormattedValue, ast.ListComp, ast.comprehension,
     ast.Add, ast.Sub, ast.Mult, ast.Div, ast.FloorDiv, ast.Mod, ast.Pow,
     ast.USub, ast.UAdd, ast.Not, ast.And, ast.Or,
     ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE,
@@ -144,6 +145,10 @@ def _check_node(node: ast.AST) -> None:
         if not (isinstance(node.target, ast.Name) or (
                 isinstance(node.target, ast.Tuple) and all(isinstance(e, ast.Name) for e in node.target.elts))):
             raise ProgramRejected("a for loop variable must be a name or a tuple of names", node.target)
+    elif isinstance(node, ast.comprehension):
+        _check_target(node.target)
+        if isinstance(node.target, ast.Subscript):
+            raise ProgramRejected("a comprehension variable must be a name or a tuple of names", node.target)
     elif isinstance(node, (ast.Assign, ast.AugAssign)):
         targets = node.targets if isinstance(node, ast.Assign) else [node.target]
         for target in targets:
@@ -402,9 +407,36 @@ class Interpreter:
             return self._math_constant(node)
         if isinstance(node, ast.Call):
             return self._call(node)
+        if isinstance(node, ast.ListComp):
+            return self._list_comprehension(node)
         if isinstance(node, ast.JoinedStr):
             return "".join(self._format(part) for part in node.values)
         raise ProgramError(f"{type(node).__name__} cannot be evaluated", node)
+
+    def _list_comprehension(self, node: ast.ListComp) -> list:
+        """Each produced item counts as a statement; the loop variables do not outlive the expression."""
+        outer = dict(self._vars)
+        items: list = []
+
+        def produce(generators: list[ast.comprehension]) -> None:
+            if not generators:
+                self._tick(node)
+                items.append(self._eval(node.elt))
+                return
+            generator, rest = generators[0], generators[1:]
+            iterable = self._eval(generator.iter)
+            if not isinstance(iterable, (list, tuple, range)):
+                raise ProgramError("a comprehension must iterate over a list, a tuple or range(...)", generator.iter)
+            for item in iterable:
+                self._assign(generator.target, item)
+                if all(self._truth(self._eval(condition)) for condition in generator.ifs):
+                    produce(rest)
+
+        try:
+            produce(node.generators)
+        finally:
+            self._vars = outer
+        return items
 
     def _format(self, part: ast.expr) -> str:
         if isinstance(part, ast.Constant):
@@ -475,6 +507,10 @@ class Interpreter:
         if name == "print":
             self._run.output.append(" ".join(str(a) for a in args))
             return None
+        if name == "reversed":
+            if len(args) != 1 or not isinstance(args[0], (list, tuple)):
+                raise ProgramError("reversed() takes one list or tuple", node)
+            return list(reversed(args[0]))
         if name == "range":
             if not 1 <= len(args) <= 3 or any(isinstance(a, bool) or not isinstance(a, int) for a in args):
                 raise ProgramError("range() takes 1 to 3 integers", node)

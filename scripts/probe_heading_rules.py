@@ -1,4 +1,4 @@
-"""How often a GGUF adapter gets synthetic square tasks right, by the square's heading rule.
+"""How often a GGUF adapter gets synthetic square tasks right, by heading rule and by task family.
 
 The rule (travel, opposite, inside or none) is read from the ground-truth program; a task counts
 as right when the generated program reproduces the task's plan exactly (``synthesis.programs.verify``).
@@ -32,7 +32,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("lora", help="GGUF LoRA adapter")
     parser.add_argument("--val", default="data/synth/val.jsonl")
-    parser.add_argument("--exclude", action="append", default=["data/synth/train.jsonl", "data/synth_squares/train.jsonl"],
+    parser.add_argument("--exclude", action="append", default=["data/synth/train.jsonl", "data/synth_squares/train.jsonl",
+                                 "data/synth_squares_s2/train.jsonl"],
                         help="a training file whose plans are not probed (repeatable; added to the defaults)")
     parser.add_argument("--n", type=int, default=60)
     parser.add_argument("--seed", type=int, default=0)
@@ -46,12 +47,15 @@ def main() -> None:
     model = LlamaCppModel(shipped.path, args.lora, shipped.prompt_style)
     right, total = collections.Counter(), collections.Counter()
     for row in tqdm(rows[:args.n], unit="task"):
-        rule = heading_rule(row["messages"][2]["content"])
-        total[rule] += 1
-        right[rule] += verify(model.generate(row["messages"][1]["content"]).code, row["meta"]["plan"]).ok
-    for rule in ("travel", "opposite", "inside", "none"):
-        print(f"{rule:9s} {right[rule]:3d} / {total[rule]:3d}")
-    print(f"{'all':9s} {sum(right.values()):3d} / {sum(total.values()):3d}")
+        groups = (heading_rule(row["messages"][2]["content"]), row["meta"]["family"])
+        ok = verify(model.generate(row["messages"][1]["content"]).code, row["meta"]["plan"]).ok
+        for group in groups:
+            total[group] += 1
+            right[group] += ok
+    rules = ("travel", "opposite", "inside", "none")
+    for group in rules + tuple(sorted(g for g in total if g not in rules)):
+        print(f"{group:17s} {right[group]:3d} / {total[group]:3d}")
+    print(f"{'all':17s} {sum(right[r] for r in rules):3d} / {sum(total[r] for r in rules):3d}")
 
 
 if __name__ == "__main__":

@@ -49,6 +49,21 @@ def test_loop_over_a_literal_table_of_legs():
     assert recorder.actions() == [[0, 0, 0, 90], [5, 0, 0, 0], [0, 0, 0, 90], [0, 5, 0, 0]]
 
 
+def test_list_comprehension_derives_a_second_square_from_the_first():
+    _, recorder, result = run(
+        "legs = [(5, 0), (0, 5)]\n"
+        "dx = 'kept'\n"
+        "mirrored = [(dx, -dy) for dx, dy in legs if dx > 0]\n"
+        "legs = [(-dx, -dy) for dx, dy in reversed(legs)]\n"
+        "for side in range(2):\n"
+        "    x, y, z = aw.get_drone_position()\n"
+        "    aw.fly_to([x + legs[side][0], y + legs[side][1], z])\n"
+        "aw.fly_to([x + mirrored[0][0], y + mirrored[0][1], z])\n"
+        "print(dx)")
+    assert recorder.actions() == [[0, -5, 0, 0], [-5, 0, 0, 0], [10, 0, 0, 0]]
+    assert result.output == ["kept"]
+
+
 def test_list_item_assignment_unpacking_and_print():
     _, recorder, result = run(
         "x, y, z = aw.get_drone_position()\np = [x, y, z]\np[2] -= 2\naw.fly_to(p)\nprint(f'z={p[2]:.1f}', min(1, 2))")

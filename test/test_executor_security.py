@@ -28,7 +28,12 @@ STATICALLY_REJECTED = [
     "def f():\n    pass",
     "class A:\n    pass",
     "f = lambda: 1",
-    "[x for x in range(3)]",
+    "{x for x in [1]}",
+    "{x: 1 for x in [1]}",
+    "y = (x for x in [1])",
+    "y = [1 for aw in [1, 2]]",
+    "p = [0]\ny = [1 for p[0] in [1, 2]]",
+    "y = [x for x in [1] if (z := x)]",
     "{1: 2}",
     "with open('x') as f:\n    pass",
     "try:\n    aw.land()\nexcept Exception:\n    pass",
@@ -84,6 +89,11 @@ RUNTIME_REFUSED = [
     ("import math\naw.set_yaw(math.inf)", "not allowed"),
     ("x = [1, 2]\nx[5] = 1", "out of range"),
     ("break", "outside a loop"),
+    ("y = [x for x in 5]", "must iterate over a list"),
+    ("y = [x for x in aw.takeoff()]", "must iterate over a list"),
+    ("y = [0, 0]\nfor i in range(40):\n    y = [a for a in y for b in [0, 0]]", "statements"),
+    ("y = reversed(5)", "one list or tuple"),
+    ("y = [x for x in [1, 2]]\nz = x", "not defined"),
 ]
 
 

@@ -76,6 +76,26 @@ def test_leg_headings_are_one_fixed_line_per_rule_whatever_the_turning_sense():
     assert [code.count("set_yaw") for code in inside] == [1, 1]
 
 
+def test_a_square_described_by_its_relation_to_the_first_derives_its_legs_in_one_line():
+    first = Square(("forward", "right", "backward", "left"), 5, heading="inside")
+    second_legs = {"repeat": first.legs, "reverse": ("right", "forward", "left", "backward"),
+                   "mirror-x": ("forward", "left", "backward", "right"), "mirror-y": ("backward", "right", "forward", "left")}
+    derive_line = {"repeat": None, "reverse": "legs = [(-dx, -dy) for dx, dy in reversed(legs)]",
+                   "mirror-x": "legs = [(dx, -dy) for dx, dy in legs]", "mirror-y": "legs = [(-dx, dy) for dx, dy in legs]"}
+    for relation, legs in second_legs.items():
+        second = Square(legs, 5, heading="travel", relation=relation)
+        steps = (TakeOff(), Move("world", "up", 5), first, Move("world", "up", 5), second)
+        code = compile_program(steps)
+        assert code.count("legs = [(5, 0), (0, 5), (-5, 0), (0, -5)]") == 1, code
+        assert code.count("legs = ") == (1 if derive_line[relation] is None else 2), code
+        if derive_line[relation]:
+            assert derive_line[relation] + "\n" in code
+        assert verify(code, expected_transitions(steps)).ok, code
+    # a square that only looks like a repeat (no square before it) still lists its legs
+    alone = compile_program((Square(first.legs, 5, relation="repeat"),))
+    assert "legs = [(5, 0), (0, 5), (-5, 0), (0, -5)]" in alone
+
+
 def test_splits_are_by_plan_and_stats_report_what_the_issue_asks(dataset):
     out, stats = dataset
     train_plans = {repr(r["meta"]["plan"]) for r in read(out / "train.jsonl")}

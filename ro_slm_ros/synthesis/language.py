@@ -75,6 +75,16 @@ CLIMB_PURPOSES = ("to reach a safe inspection height", "to clear the obstacles",
                   "to gain a wider view")
 TURN_PURPOSES = ("to point the camera at {thing}", "so the camera looks at {thing}", "to line up with {thing}",
                  "to check the heading")
+COMPOSED_RULE_RELATIONS = {"travel": ("aligned with", "along", "in line with"),
+                           "opposite": ("opposite to", "against", "reversed relative to"),
+                           "inside": ("perpendicular to", "at a right angle to", "at 90 degrees to")}
+COMPOSED_RULE_PURPOSES = {"travel": ("so the camera looks ahead", "so that the camera faces where it is going"),
+                          "opposite": ("so the camera faces the area already covered",
+                                       "so that the camera looks back along the path"),
+                          "inside": ("so the camera faces sideways into the square", "so the camera looks at the inner area",
+                                     "so its camera faces the area being examined")}
+SAME_RULE_AGAIN = (" with the same heading behaviour as the first", ", keeping the same orientation rule as before",
+                   " in the same manner as the first square", " to examine the same area in the same way")
 SQUARE_PURPOSES = ("to cover the whole area", "to scan around {thing}", "to survey the section",
                    "to inspect the perimeter")
 
@@ -275,7 +285,10 @@ class Realiser:
                           f"complete a {self.length_adjective(side)} square loop"))
 
     def heading_rule(self, rule: str, both: bool = False) -> str:
-        scope = self.pick((" in both squares", " for both squares", " throughout")) if both else ""
+        scope = self.pick((" in both squares", " for both squares", " throughout", " for all squares",
+                           " on each side of the squares", " for the two squares")) if both else ""
+        if rule != "none" and self.chance(0.35):
+            return self._composed_heading_rule(rule, lead=not both) + scope
         options = {
             "travel": (f"make sure the drone faces the direction it is flying{scope}",
                        f"keep the nose pointed along the direction of travel{scope}",
@@ -301,7 +314,20 @@ class Realiser:
         }[rule]
         return self.pick(options)
 
-    def square(self, square: Square, force_frame: bool, held: float | None) -> str:
+    def _composed_heading_rule(self, rule: str, lead: bool) -> str:
+        """The rule as "<keep the heading> <relation> <the direction of motion>", where only the
+        relation word tells the rules apart."""
+        opening = self.pick(("", "throughout the square flight, ", "while flying along each side, ",
+                             "on every side, ", "during the whole square, ")) if lead else ""
+        subject = self.pick(("keep the drone's heading", "keep the drone's body orientation", "keep the nose",
+                             "hold the drone's yaw", "keep the drone oriented", "make sure the heading stays"))
+        relation = self.pick(COMPOSED_RULE_RELATIONS[rule])
+        motion = self.pick(("its current direction of travel", "its direction of motion", "the flight direction",
+                            "the current flying direction", "the direction it is moving"))
+        purpose = f" {self.pick(COMPOSED_RULE_PURPOSES[rule])}" if self.chance(0.4) else ""
+        return f"{opening}{subject} {relation} {motion}{purpose}"
+
+    def square(self, square: Square, force_frame: bool, held: float | None, state_rule: bool = True) -> str:
         frame = f" {self.frame(square.frame)}" if (square.frame_stated or force_frame) else ""
         if square.frame == "body" and square.heading in ("turn-right", "turn-left"):
             side = "right" if square.heading == "turn-right" else "left"
@@ -316,11 +342,12 @@ class Realiser:
             name = HEADING_NAMES[held]
             text += self.pick((f" while continuously facing {name}", f", keeping the nose pointed {name} the whole time",
                                f" without changing the {name} heading"))
-        elif square.heading != "none" or self.chance(0.2):
+        elif state_rule and (square.heading != "none" or self.chance(0.2)):
             text += f". {capitalise(self.heading_rule(square.heading))}"
         return text
 
-    def related_square(self, square: Square, previous: Square) -> str:
+    def related_square(self, square: Square, previous: Square, rule_deferred: bool = False) -> str:
+        """``rule_deferred``: the first square's heading rule was not stated, so state it for both."""
         same_rule = square.heading == previous.heading
         if square.relation == "repeat":
             text = self.pick(("fly the same square again", "repeat the same square pattern",
@@ -334,10 +361,19 @@ class Realiser:
             text = self.pick((f"fly a second square that is symmetric to the first about the {axis}-axis",
                               f"mirror the square across the world {axis} axis and fly it",
                               f"fly a mirror image of the first square, reflected across the {line} line through the start"))
-        if square.heading != "none" and same_rule and self.chance(0.5):
-            return text + f", and {self.heading_rule(square.heading, both=True)}"
+        if rule_deferred:
+            return text + f". {capitalise(self.heading_rule(square.heading, both=True))}"
+        if square.heading != "none" and same_rule:
+            choice = self.rng.randrange(3)
+            if choice == 0:
+                return text + f", and {self.heading_rule(square.heading, both=True)}"
+            if choice == 1:
+                return text + self.pick(SAME_RULE_AGAIN)
         if square.heading != "none" or not same_rule:
-            return text + f". {capitalise(self.heading_rule(square.heading))}"
+            rule = self.heading_rule(square.heading)
+            if not same_rule and self.chance(0.5):
+                return text + f". {self.pick(('For the second square', 'On the second square', 'While flying the second square'))}, {rule}"
+            return text + f". {capitalise(rule)}"
         return text
 
     def figure8(self, first: Square, second: Square) -> str:
@@ -367,15 +403,20 @@ class Realiser:
         steps = list(spec.steps)
         index = 0
         previous_square: Square | None = None
+        rule_deferred = False
         while index < len(steps):
             step = steps[index]
             if isinstance(step, Square):
                 if step.relation == "figure-8":
                     pieces[-1] = ("sentence", self.figure8(previous_square, step))
                 elif step.relation and previous_square is not None:
-                    pieces.append(("sentence", self.related_square(step, previous_square)))
+                    pieces.append(("sentence", self.related_square(step, previous_square, rule_deferred)))
                 else:
-                    pieces.append(("sentence", self.square(step, force, spec.held_heading)))
+                    related = next((s for s in steps[index + 1:] if isinstance(s, Square)), None)
+                    rule_deferred = (related is not None and related.relation not in (None, "figure-8")
+                                     and related.heading == step.heading != "none" and self.chance(0.4))
+                    pieces.append(("sentence", self.square(step, force, spec.held_heading,
+                                                           state_rule=not rule_deferred)))
                 if scenario and self.chance(0.3) and step.relation != "figure-8":
                     kind, text = pieces[-1]
                     if "." not in text:

@@ -5,8 +5,10 @@ absolute ``set_yaw`` for stated headings and relative ``set_yaw(aw.get_yaw() +/-
 The style is chosen so that a small model copies fixed text and only fills in numbers and signs:
 
 * every body-frame move is the same line, ``BODY_TARGET``, after ``forward, right, up = ...``;
-* each square is one loop over a table of its world (or body) legs, and a square that turns to a
-  heading on each leg computes it instead of listing four headings: ``atan2(dy, dx)`` of the leg
+* each world square is ``legs = [...]`` and the same ``for side in range(4)`` loop over it; a
+  square described by its relation to the one before (the same again, reversed, mirrored) derives
+  its ``legs`` from that one's in one fixed line instead of listing them anew;
+* a square that turns to a heading on each leg computes it instead of listing four headings: ``atan2(dy, dx)`` of the leg
   for the travel rule, plus 180 degrees for the opposite rule, and ``atan2`` of the *next* leg for
   the inside rule. The next leg of a square always points into it, so that rule needs no turning
   sense (clockwise or not) to be worked out from the legs.
@@ -25,6 +27,12 @@ YAW = "yaw = math.radians(aw.get_yaw())"
 BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), "
                "y + forward * math.sin(yaw) + right * math.cos(yaw), z - up])")
 LEG_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "opposite": "math.degrees(math.atan2(dy, dx)) + 180"}
+INSIDE_HEADING = "math.degrees(math.atan2(next_dy, next_dx))"
+# A square described by its relation to the square before it derives its legs from that square's.
+LEGS_FROM_PREVIOUS = {"repeat": None,
+                      "reverse": "legs = [(-dx, -dy) for dx, dy in reversed(legs)]",
+                      "mirror-x": "legs = [(dx, -dy) for dx, dy in legs]",
+                      "mirror-y": "legs = [(-dx, dy) for dx, dy in legs]"}
 
 
 def _term(base: str, amount: str, sign: int) -> str:
@@ -74,7 +82,8 @@ def _leg_offset(direction: str, side: int) -> tuple[int, int]:
     return {"forward": (side, 0), "backward": (-side, 0), "right": (0, side), "left": (0, -side)}[direction]
 
 
-def _square_lines(square: Square) -> list[str]:
+def _square_lines(square: Square, previous: Square | None) -> list[str]:
+    """``previous``: the last world-frame square before this one, whose ``legs`` the program holds."""
     side = str(square.side)
     if square.frame == "body" and square.heading in ("turn-right", "turn-left"):
         sign = "+" if square.heading == "turn-right" else "-"
@@ -86,16 +95,17 @@ def _square_lines(square: Square) -> list[str]:
     if square.frame == "body":
         table = ", ".join(f"({f}, {r})" for f, r in offsets)
         return [YAW, "up = 0", f"for forward, right in [{table}]:", f"    {POSITION}", f"    {BODY_TARGET}"]
-    table = ", ".join(f"({dx}, {dy})" for dx, dy in offsets)
-    fly_leg = [f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
+    relation = square.relation if previous is not None else None
+    if relation in LEGS_FROM_PREVIOUS:
+        lines = [LEGS_FROM_PREVIOUS[relation]] if LEGS_FROM_PREVIOUS[relation] else []
+    else:
+        lines = ["legs = [" + ", ".join(f"({dx}, {dy})" for dx, dy in offsets) + "]"]
+    lines += ["for side in range(4):", "    dx, dy = legs[side]"]
     if square.heading == "inside":
-        return [f"legs = [{table}]", "for side in range(4):", "    dx, dy = legs[side]",
-                "    next_dx, next_dy = legs[(side + 1) % 4]",
-                "    aw.set_yaw(math.degrees(math.atan2(next_dy, next_dx)))"] + fly_leg
-    lines = [f"for dx, dy in [{table}]:"]
-    if square.heading != "none":
+        lines += ["    next_dx, next_dy = legs[(side + 1) % 4]", f"    aw.set_yaw({INSIDE_HEADING})"]
+    elif square.heading != "none":
         lines.append(f"    aw.set_yaw({LEG_HEADING[square.heading]})")
-    return lines + fly_leg
+    return lines + [f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
 
 
 def _turn_lines(turn: Turn) -> list[str]:
@@ -125,6 +135,7 @@ def describe(step: Step) -> str:
 
 def compile_program(steps: tuple[Step, ...], comments: bool = False) -> str:
     blocks: list[list[str]] = []
+    previous_square: Square | None = None
     for step in steps:
         if isinstance(step, TakeOff):
             lines = ["aw.takeoff()"]
@@ -135,7 +146,9 @@ def compile_program(steps: tuple[Step, ...], comments: bool = False) -> str:
         elif isinstance(step, Move):
             lines = _move_lines(step)
         else:
-            lines = _square_lines(step)
+            lines = _square_lines(step, previous_square)
+            if step.frame == "world":
+                previous_square = step
         blocks.append(([f"# {describe(step)}"] if comments else []) + lines)
     # Always imported, so that the first token a model writes does not have to anticipate whether
     # some later step needs trigonometry.
