@@ -27,8 +27,9 @@ def main() -> None:
     parser.add_argument("--n", type=int, default=8)
     parser.add_argument("--suite", default="basic")
     parser.add_argument("--prompt-style", default="")
+    parser.add_argument("--lora", default="", help="a GGUF LoRA adapter instead of the shipped one")
     args = parser.parse_args()
-    params = dict(config.DEFAULTS, **{"model.prompt_style": args.prompt_style})
+    params = dict(config.DEFAULTS, **{"model.prompt_style": args.prompt_style, "model.lora_path": args.lora})
     started = time.monotonic()
     model = LlamaCppModel.from_params(params)
     load_s = time.monotonic() - started

@@ -4,7 +4,7 @@ The rule (travel, opposite, inside or none) is read from the ground-truth progra
 as right when the generated program reproduces the task's plan exactly (``synthesis.programs.verify``).
 Plans found in any ``--exclude`` training file are left out, so the probe only sees unseen plans.
 
-    .venv/bin/python scripts/probe_heading_rules.py models/ro-slm-smollm2-135m-sft4.lora.gguf --n 60
+    .venv/bin/python scripts/probe_heading_rules.py models/ro-slm-smollm2-135m-sft6.lora.gguf --n 60
 """
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ def main() -> None:
     parser.add_argument("lora", help="GGUF LoRA adapter")
     parser.add_argument("--val", default="data/synth/val.jsonl")
     parser.add_argument("--exclude", action="append", default=["data/synth/train.jsonl", "data/synth_squares/train.jsonl",
-                                 "data/synth_squares_s2/train.jsonl"],
+                                 "data/synth_squares_s2/train.jsonl", "data/synth_pairs/train.jsonl"],
                         help="a training file whose plans are not probed (repeatable; added to the defaults)")
     parser.add_argument("--n", type=int, default=60)
     parser.add_argument("--seed", type=int, default=0)

@@ -91,6 +91,18 @@ def test_a_square_described_by_its_relation_to_the_first_derives_its_legs_in_one
         if derive_line[relation]:
             assert derive_line[relation] + "\n" in code
         assert verify(code, expected_transitions(steps)).ok, code
+    # figure-8s (advanced-08 and advanced-18): the second square starts against the first's second
+    # leg, so it is the first's legs in reverse order; starting against its first leg, negated
+    left_rear = Square(("left", "backward", "right", "forward"), 5, heading="travel", quadrant=("left", "backward"))
+    right_front = Square(("forward", "right", "backward", "left"), 5, heading="travel", relation="figure-8")
+    steps = (TakeOff(), Move("world", "up", 5), left_rear, right_front)
+    code = compile_program(steps)
+    assert "legs = [(dx, dy) for dx, dy in reversed(legs)]\n" in code and verify(code, expected_transitions(steps)).ok
+    assert expected_transitions(steps)[9:12] == [[5, 0, 0, 0], [0, 0, 0, 90], [0, 5, 0, 0]]
+    starting_right = Square(("right", "forward", "left", "backward"), 5, heading="travel", relation="figure-8")
+    steps = (left_rear, starting_right)
+    code = compile_program(steps)
+    assert "legs = [(-dx, -dy) for dx, dy in legs]\n" in code and verify(code, expected_transitions(steps)).ok
     # a square that only looks like a repeat (no square before it) still lists its legs
     alone = compile_program((Square(first.legs, 5, relation="repeat"),))
     assert "legs = [(5, 0), (0, 5), (-5, 0), (0, -5)]" in alone

@@ -7,7 +7,8 @@ The style is chosen so that a small model copies fixed text and only fills in nu
 * every body-frame move is the same line, ``BODY_TARGET``, after ``forward, right, up = ...``;
 * each world square is ``legs = [...]`` and the same ``for side in range(4)`` loop over it; a
   square described by its relation to the one before (the same again, reversed, mirrored) derives
-  its ``legs`` from that one's in one fixed line instead of listing them anew;
+  its ``legs`` from that one's in one fixed line instead of listing them anew (so does a
+  figure-8's second square);
 * a square that turns to a heading on each leg computes it instead of listing four headings: ``atan2(dy, dx)`` of the leg
   for the travel rule, plus 180 degrees for the opposite rule, and ``atan2`` of the *next* leg for
   the inside rule. The next leg of a square always points into it, so that rule needs no turning
@@ -20,7 +21,7 @@ import tokenize
 from dataclasses import dataclass
 
 from ..evaluation.scoring import fly
-from .tasks import Land, Move, Square, Step, TakeOff, TaskSpec, Turn
+from .tasks import OPPOSITE, Land, Move, Square, Step, TakeOff, TaskSpec, Turn
 
 POSITION = "x, y, z = aw.get_drone_position()"
 YAW = "yaw = math.radians(aw.get_yaw())"
@@ -29,10 +30,15 @@ BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), 
 LEG_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "opposite": "math.degrees(math.atan2(dy, dx)) + 180"}
 INSIDE_HEADING = "math.degrees(math.atan2(next_dy, next_dx))"
 # A square described by its relation to the square before it derives its legs from that square's.
+# A figure-8's second square lies in the opposite quadrant and turns the other way: starting
+# against the first square's first leg it is the first one negated, starting against its second
+# leg it is the first one's legs in reverse order.
 LEGS_FROM_PREVIOUS = {"repeat": None,
                       "reverse": "legs = [(-dx, -dy) for dx, dy in reversed(legs)]",
                       "mirror-x": "legs = [(dx, -dy) for dx, dy in legs]",
-                      "mirror-y": "legs = [(-dx, dy) for dx, dy in legs]"}
+                      "mirror-y": "legs = [(-dx, dy) for dx, dy in legs]",
+                      "figure-8 negated": "legs = [(-dx, -dy) for dx, dy in legs]",
+                      "figure-8 reversed": "legs = [(dx, dy) for dx, dy in reversed(legs)]"}
 
 
 def _term(base: str, amount: str, sign: int) -> str:
@@ -82,6 +88,12 @@ def _leg_offset(direction: str, side: int) -> tuple[int, int]:
     return {"forward": (side, 0), "backward": (-side, 0), "right": (0, side), "left": (0, -side)}[direction]
 
 
+def _relation(square: Square, previous: Square) -> str | None:
+    if square.relation == "figure-8":
+        return "figure-8 negated" if square.legs[0] == OPPOSITE[previous.legs[0]] else "figure-8 reversed"
+    return square.relation
+
+
 def _square_lines(square: Square, previous: Square | None) -> list[str]:
     """``previous``: the last world-frame square before this one, whose ``legs`` the program holds."""
     side = str(square.side)
@@ -95,7 +107,7 @@ def _square_lines(square: Square, previous: Square | None) -> list[str]:
     if square.frame == "body":
         table = ", ".join(f"({f}, {r})" for f, r in offsets)
         return [YAW, "up = 0", f"for forward, right in [{table}]:", f"    {POSITION}", f"    {BODY_TARGET}"]
-    relation = square.relation if previous is not None else None
+    relation = _relation(square, previous) if previous is not None else None
     if relation in LEGS_FROM_PREVIOUS:
         lines = [LEGS_FROM_PREVIOUS[relation]] if LEGS_FROM_PREVIOUS[relation] else []
     else:
