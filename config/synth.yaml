@@ -13,6 +13,7 @@ sampler:
   turn_step_deg: 30
   diagonal_angles_deg: [30, 45, 60]
   simple_actions: {1: 0.15, 2: 0.35, 3: 0.2, 4: 0.15, 5: 0.15}
+  simple_kinds: {turn: 0.2, face: 0.12, world: 0.2, body: 0.25, vertical: 0.13, diagonal: 0.1}
   square_families:
     square: 0.25
     square-heading: 0.25

@@ -196,6 +196,8 @@ class SamplerConfig:
     turn_step_deg: int = 30
     diagonal_angles_deg: tuple[int, ...] = (30, 45, 60)
     simple_actions: dict[int, float] = field(default_factory=lambda: {1: 0.15, 2: 0.35, 3: 0.2, 4: 0.15, 5: 0.15})
+    simple_kinds: dict[str, float] = field(default_factory=lambda: {
+        "turn": 0.2, "face": 0.12, "world": 0.2, "body": 0.25, "vertical": 0.13, "diagonal": 0.1})
     square_families: dict[str, float] = field(default_factory=lambda: {
         "square": 0.25, "square-heading": 0.25, "square-repeat": 0.1, "square-reverse": 0.1,
         "square-mirror": 0.08, "square-shift": 0.08, "square-altitudes": 0.06, "figure-8": 0.08})
@@ -240,8 +242,7 @@ class TaskSampler:
         return TaskSpec("simple", f"simple-{count}", tuple(steps))
 
     def _simple_action(self, yaw: float) -> Step:
-        kind = self.rng.choices(("turn", "face", "world", "body", "vertical", "diagonal"),
-                                weights=(0.2, 0.12, 0.2, 0.25, 0.13, 0.1))[0]
+        kind = self._weighted(self.config.simple_kinds)
         rng = self.rng
         if kind == "turn":
             degrees = rng.randint(1, 180 // self.config.turn_step_deg) * self.config.turn_step_deg
