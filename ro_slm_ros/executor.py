@@ -142,13 +142,9 @@ def _check_node(node: ast.AST) -> None:
                       and node.iter.func.id == "range")
         if not (over_range or isinstance(node.iter, (ast.List, ast.Tuple))):
             raise ProgramRejected("for loops must iterate over range(...) or a literal list", node.iter)
-        if not (isinstance(node.target, ast.Name) or (
-                isinstance(node.target, ast.Tuple) and all(isinstance(e, ast.Name) for e in node.target.elts))):
-            raise ProgramRejected("a for loop variable must be a name or a tuple of names", node.target)
+        _check_loop_variable(node.target, "a for loop")
     elif isinstance(node, ast.comprehension):
-        _check_target(node.target)
-        if isinstance(node.target, ast.Subscript):
-            raise ProgramRejected("a comprehension variable must be a name or a tuple of names", node.target)
+        _check_loop_variable(node.target, "a comprehension")
     elif isinstance(node, (ast.Assign, ast.AugAssign)):
         targets = node.targets if isinstance(node, ast.Assign) else [node.target]
         for target in targets:
@@ -160,6 +156,12 @@ def _check_node(node: ast.AST) -> None:
                 and isinstance(spec.values[0], ast.Constant)
                 and _FORMAT_SPEC.match(str(spec.values[0].value))):
             raise ProgramRejected("only simple format specs such as ':.2f' are allowed", node)
+
+
+def _check_loop_variable(target: ast.AST, loop: str) -> None:
+    if not (isinstance(target, ast.Name) or (
+            isinstance(target, ast.Tuple) and all(isinstance(e, ast.Name) for e in target.elts))):
+        raise ProgramRejected(f"{loop} variable must be a name or a tuple of names", target)
 
 
 def _check_target(target: ast.AST) -> None:

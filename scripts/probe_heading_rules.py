@@ -21,11 +21,11 @@ from ro_slm_ros.training.common import read_jsonl
 
 
 def heading_rule(program: str) -> str:
-    if "next_dx" in program:
-        return "inside"
-    if LEG_HEADING["opposite"] in program:
-        return "opposite"
-    return "travel" if LEG_HEADING["travel"] in program else "none"
+    # opposite before travel: the travel heading is the start of the opposite one
+    for rule in ("inside", "opposite", "travel"):
+        if LEG_HEADING[rule] in program:
+            return rule
+    return "none"
 
 
 def main() -> None:

@@ -9,9 +9,9 @@ The style is chosen so that a small model copies fixed text and only fills in nu
   square described by its relation to the one before (the same again, reversed, mirrored) derives
   its ``legs`` from that one's in one fixed line instead of listing them anew (so does a
   figure-8's second square);
-* a square that turns to a heading on each leg computes it instead of listing four headings: ``atan2(dy, dx)`` of the leg
-  for the travel rule, plus 180 degrees for the opposite rule, and ``atan2`` of the *next* leg for
-  the inside rule. The next leg of a square always points into it, so that rule needs no turning
+* a square that turns to a heading on each leg computes it instead of listing four headings:
+  ``atan2(dy, dx)`` of the leg for the travel rule, plus 180 degrees for the opposite rule, and
+  ``atan2`` of the *next* leg for the inside rule. The next leg of a square always points into it, so that rule needs no turning
   sense (clockwise or not) to be worked out from the legs.
 """
 from __future__ import annotations
@@ -27,8 +27,8 @@ POSITION = "x, y, z = aw.get_drone_position()"
 YAW = "yaw = math.radians(aw.get_yaw())"
 BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), "
                "y + forward * math.sin(yaw) + right * math.cos(yaw), z - up])")
-LEG_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "opposite": "math.degrees(math.atan2(dy, dx)) + 180"}
-INSIDE_HEADING = "math.degrees(math.atan2(next_dy, next_dx))"
+LEG_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "opposite": "math.degrees(math.atan2(dy, dx)) + 180",
+               "inside": "math.degrees(math.atan2(next_dy, next_dx))"}
 # A square described by its relation to the square before it derives its legs from that square's.
 # A figure-8's second square lies in the opposite quadrant and turns the other way: starting
 # against the first square's first leg it is the first one negated, starting against its second
@@ -114,8 +114,8 @@ def _square_lines(square: Square, previous: Square | None) -> list[str]:
         lines = ["legs = [" + ", ".join(f"({dx}, {dy})" for dx, dy in offsets) + "]"]
     lines += ["for side in range(4):", "    dx, dy = legs[side]"]
     if square.heading == "inside":
-        lines += ["    next_dx, next_dy = legs[(side + 1) % 4]", f"    aw.set_yaw({INSIDE_HEADING})"]
-    elif square.heading != "none":
+        lines.append("    next_dx, next_dy = legs[(side + 1) % 4]")
+    if square.heading != "none":
         lines.append(f"    aw.set_yaw({LEG_HEADING[square.heading]})")
     return lines + [f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
 
