@@ -1,20 +1,10 @@
-# roslm synth settings for SFT stage 8: config/synth.yaml with three times as many diagonal moves
-# among the simple actions (stage 7 wrote the wrong sign of `up` for the benchmark's top-left and
-# bottom-right diagonals) and the two-square mix of config/synth_pairs.yaml for the square patterns.
-plans: 3000               # distinct plans (by expected transitions)
-simple_share: 0.5         # share of simple tasks; the rest are square patterns
-wordings_per_plan: 2      # plain instructions per plan
-scenarios_per_plan: 1     # real-world scenario rewrites per plan (F3)
-val_fraction: 0.08        # share of plans (not wordings) held out for validation
-keep_comments: false      # the paper strips comments from the code
-ngram: 5                  # decontamination n-gram size
-max_containment: 0.5      # exclude when this share of an instruction's n-grams is in one benchmark instruction
-max_jaccard: 0.35         # or when the n-gram Jaccard similarity reaches this
+# roslm synth settings for SFT stages 8 and 9: config/synth.yaml with three times as many diagonal
+# moves among the simple actions (stage 7 wrote the wrong sign of `up` for the benchmark's top-left
+# and bottom-right diagonals) and the two-square mix of config/synth_pairs.yaml for the square
+# patterns. Stage 8 used this file at commit 11426d4, before figure8_crossing existed (an even split).
+# Settings not listed here keep their defaults (SynthConfig and SamplerConfig in ro_slm_ros/synthesis/).
 sampler:
   distance_m: [2, 12]    # the paper's policy is 3-9 m; a model trained on it fails the benchmark's 10 m
-  turn_step_deg: 30
-  diagonal_angles_deg: [30, 45, 60]
-  simple_actions: {1: 0.15, 2: 0.35, 3: 0.2, 4: 0.15, 5: 0.15}
   simple_kinds: {turn: 0.16, face: 0.1, world: 0.16, body: 0.18, vertical: 0.1, diagonal: 0.3}
   square_families:
     square: 0.06
@@ -25,4 +15,4 @@ sampler:
     square-shift: 0.08
     square-altitudes: 0.08
     figure-8: 0.2
-  frame_omission: 0.1     # share of squares whose frame is left unsaid, as in some benchmark tasks
+  figure8_crossing: 0.8   # most figure-8s go straight on through the crossing, as the figure is flown

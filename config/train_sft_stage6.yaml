@@ -4,19 +4,11 @@
 # described by its relation to the first (the same again, reversed, mirrored) derives its legs from
 # the first's in one line. Stage 4 copied the first square's table for such squares and got none of
 # the advanced benchmark's High and Very High tasks. ~35 minutes at ~14 s per step of 16 pairs.
+# Settings not listed here keep their defaults (SFTConfig in ro_slm_ros/training/sft.py).
 dataset: data/synth_squares_s2
 out: runs/sft_stage6
 init_adapter: runs/sft_stage4/adapter   # its rank, alpha and target modules carry over
-base: ""
-prompt_style: compact
 learning_rate: 0.0005
 warmup_steps: 10
-epochs: 1.0
-batch_size: 16
-max_length: 512
 max_train_examples: 2400
-val_examples: 200
-bf16: true
-threads: 2
-checkpoint_every: 25
 seed: 5

@@ -164,7 +164,22 @@ def export(args: argparse.Namespace) -> int:
     from .training.export import export as run_export
 
     instructions = args.check_instruction or list(EXPORT_CHECK_INSTRUCTIONS)
-    report = run_export(args.adapter, args.base, args.out, args.merge, instructions, args.prompt_style)
+    adapter, sources = args.adapter[0], None
+    weights = args.weights or [1.0] * len(args.adapter)
+    if len(weights) != len(args.adapter):
+        print(f"error: {len(weights)} weights for {len(args.adapter)} adapters", file=sys.stderr)
+        return 2
+    if len(args.adapter) > 1:
+        from .training.export import CACHE, average_adapters
+
+        try:
+            adapter = average_adapters(args.adapter, weights, CACHE / "export" / args.out.stem / "adapter")
+        except ValueError as error:
+            print(f"error: {error}", file=sys.stderr)
+            return 2
+        sources = {"adapters": [str(path) for path in args.adapter], "weights": weights}
+        print(f"wrote {adapter}: the mean of {len(args.adapter)} adapters")
+    report = run_export(adapter, args.base, args.out, args.merge, instructions, args.prompt_style, sources)
     for key in ("check_adapter", "check_merged"):
         if key in report:
             check = report[key]
@@ -222,7 +237,9 @@ def build_parser() -> argparse.ArgumentParser:
     train_cmd.set_defaults(run=train)
 
     export_cmd = commands.add_parser("export", help="LoRA -> GGUF adapter (and optionally a merged GGUF), checked")
-    export_cmd.add_argument("--adapter", type=Path, required=True, help="PEFT adapter directory")
+    export_cmd.add_argument("--adapter", type=Path, action="append", required=True,
+                            help="PEFT adapter directory; given more than once, their mean is exported")
+    export_cmd.add_argument("--weights", type=float, nargs="+", help="one weight per --adapter (default: equal)")
     export_cmd.add_argument("--out", type=Path, required=True, help="GGUF adapter file to write")
     export_cmd.add_argument("--base", default="", help="base GGUF (default: the shipped base)")
     export_cmd.add_argument("--merge", choices=("f16", "q8_0", "q4_k_m"),

@@ -28,3 +28,12 @@ def test_check_uses_the_start_pose(tmp_path):
     result = check(tmp_path, "aw.land()", "--start", "0", "0", "0", "0")
     assert result.returncode == 1
     assert "airborne" in result.stdout
+
+
+def test_export_refuses_weights_that_do_not_match_the_adapters(tmp_path):
+    result = subprocess.run([ROSLM, "export", "--adapter", str(tmp_path / "a"), "--adapter", str(tmp_path / "b"),
+                             "--weights", "1", "--out", str(tmp_path / "mean.gguf")],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert "1 weights for 2 adapters" in result.stderr
+    assert not (tmp_path / "mean.gguf").exists()

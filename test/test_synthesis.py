@@ -10,7 +10,8 @@ from ro_slm_ros.cli import main
 from ro_slm_ros.synthesis.decontamination import Decontaminator
 from ro_slm_ros.synthesis.programs import compile_program, strip_comments, verify
 from ro_slm_ros.synthesis.run import Admission, SynthConfig, benchmark_instructions, synthesize
-from ro_slm_ros.synthesis.tasks import Move, Square, TakeOff, TaskSampler, SamplerConfig, Turn, expected_transitions
+from ro_slm_ros.synthesis.tasks import (OPPOSITE, Move, Square, TakeOff, TaskSampler, SamplerConfig, Turn,
+                                        expected_transitions)
 
 
 def read(path):
@@ -174,6 +175,19 @@ def test_sampler_respects_the_policies():
             if isinstance(step, Turn) and step.by is not None:
                 assert step.by % 30 == 0
         assert 1 <= len([s for s in spec.steps if isinstance(s, (Move, Turn))]) <= 5
+
+
+def test_figure8_crossing_sets_how_the_second_square_starts():
+    def second_squares(crossing):
+        config = SamplerConfig(square_families={"figure-8": 1.0}, figure8_crossing=crossing)
+        sampler = TaskSampler(config, random.Random(3))
+        for _ in range(40):
+            first, second = [s for s in sampler.square_task().steps if isinstance(s, Square)]
+            assert second.quadrant == tuple(OPPOSITE[d] for d in first.quadrant)
+            yield first, second
+    # straight on through the crossing: the first square's legs in reverse order, turning the other way
+    assert all(second.legs == tuple(reversed(first.legs)) for first, second in second_squares(1.0))
+    assert all(second.legs == tuple(OPPOSITE[leg] for leg in first.legs) for first, second in second_squares(0.0))
 
 
 def test_unknown_setting_is_an_error(tmp_path):

@@ -76,6 +76,51 @@ def test_a_second_sft_stage_starts_from_the_first_stage_adapter(tiny_sft):
     assert all(torch.equal(before[name], after[name]) for name in before)
 
 
+def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tiny_sft, tmp_path):
+    import shutil
+
+    import pytest
+    import torch
+    from peft import PeftModel
+    from safetensors.torch import load_file, save_file
+
+    from ro_slm_ros.training.common import load_base, prompt_ids
+    from ro_slm_ros.training.export import average_adapters
+
+    root, _, _ = tiny_sft
+    first = root / "sft" / "adapter"
+
+    def scaled(factor, name):  # the first adapter with every B times factor: factor times its change
+        out = tmp_path / name
+        out.mkdir()
+        shutil.copy(first / "adapter_config.json", out)
+        tensors = load_file(first / "adapter_model.safetensors")
+        save_file({n: factor * t if ".lora_B." in n else t for n, t in tensors.items()},
+                  out / "adapter_model.safetensors")
+        return out
+
+    mean = average_adapters([first, scaled(2.0, "double")], [1.0, 3.0], tmp_path / "mean")
+    assert json.loads((mean / "adapter_config.json").read_text())["r"] == 32
+    model, tokenizer = load_base("")
+    ids = torch.tensor([prompt_ids(tokenizer, "Fly 3 meters north, then land.", "compact")])
+    model = PeftModel.from_pretrained(model, mean, adapter_name="mean")
+    model.load_adapter(scaled(1.75, "expected"), adapter_name="expected")  # 0.25 * 1 + 0.75 * 2
+    model.load_adapter(first, adapter_name="first")
+    logits = {}
+    with torch.no_grad():
+        for name in ("mean", "expected", "first"):
+            model.set_adapter(name)
+            logits[name] = model(input_ids=ids).logits
+    assert torch.allclose(logits["mean"], logits["expected"], atol=1e-4)
+    assert not torch.allclose(logits["mean"], logits["first"], atol=1e-3)
+
+    config = json.loads((first / "adapter_config.json").read_text())
+    other_scale = scaled(1.0, "other_scale")
+    (other_scale / "adapter_config.json").write_text(json.dumps({**config, "lora_alpha": config["lora_alpha"] * 2}))
+    with pytest.raises(ValueError, match="alpha / r"):
+        average_adapters([first, other_scale], [1.0, 1.0], tmp_path / "refused")
+
+
 def test_grpo_runs_from_the_sft_adapter(tiny_sft):
     from ro_slm_ros.training.grpo import GRPOConfig, train
 

@@ -20,7 +20,8 @@ HEADING_NAMES = {0.0: "north", 90.0: "east", 180.0: "south", 270.0: "west"}
 WORLD_FRAME = ("in the world frame", "in world axis", "in the world coordinate frame", "along the world axes",
                "relative to the world frame", "in world coordinates", "in the global frame", "using world axes")
 BODY_FRAME = ("in the drone's body frame", "in the body frame", "in its body frame", "relative to the drone's body",
-              "in the drone's own frame", "relative to its current heading", "in body coordinates")
+              "in the drone's own frame", "relative to its current heading", "in body coordinates",
+              "relative to its forward-facing direction", "relative to where its nose points")
 AXIS_WORDS = {"forward": ("forward", "forwards", "ahead"), "backward": ("backward", "back", "backwards"),
               "right": ("right", "to the right"), "left": ("left", "to the left"),
               "up": ("up", "upward", "upwards"), "down": ("down", "downward")}
@@ -69,12 +70,14 @@ MOVE_PURPOSES = ("to get a better view of {thing}", "to scan {thing}", "to line 
                  "to advance to the next inspection point")
 HOLD_PHRASES = ("while keeping the same heading", "keeping the same orientation", "without changing the heading",
                 "while holding altitude and heading")
-DIAGONAL_PURPOSES = ("to reach the upper corner of {thing}", "to follow the slanted edge of {thing}",
+LEADING_HOLD_PHRASES = ("keeping altitude and heading unchanged", "keeping the same heading",
+                        "holding altitude and heading", "without turning")
+DIAGONAL_PURPOSES = ("to reach the {corner} corner of {thing}", "to follow the slanted edge of {thing}",
                      "to image the corner joint of {thing}", "so the camera can see the edge of {thing}")
 CLIMB_PURPOSES = ("to reach a safe inspection height", "to clear the obstacles", "to get above {thing}",
                   "to gain a wider view")
 TURN_PURPOSES = ("to point the camera at {thing}", "so the camera looks at {thing}", "to line up with {thing}",
-                 "to check the heading")
+                 "to check the heading", "to look straight at {thing}")
 COMPOSED_RULE_RELATIONS = {"travel": ("aligned with", "along", "in line with"),
                            "opposite": ("opposite to", "against", "reversed relative to"),
                            "inside": ("perpendicular to", "at a right angle to", "at 90 degrees to")}
@@ -163,19 +166,23 @@ class Realiser:
                           f"fly down {dist}", f"go down {dist}", f"lower the drone by {dist}",
                           f"sink {dist}", f"move {dist} downward"))
 
+    def corner(self, move: Move) -> str:
+        """A diagonal's direction named as a corner: "top-left", "lower-front"."""
+        corner_words = {"up": ("top", "upper"), "down": ("bottom", "lower")}
+        side_words = {"right": "right", "left": "left", "forward": "front", "backward": "back"}
+        return f"{self.pick(corner_words[move.vertical])}-{side_words[move.direction]}"
+
     def _diagonal(self, move: Move, frame: str) -> str:
         vertical = move.vertical
         horizontal = move.direction
-        corner_words = {"up": ("top", "upper"), "down": ("bottom", "lower")}
-        side_words = {"right": "right", "left": "left", "forward": "front", "backward": "back"}
-        corner = f"{self.pick(corner_words[vertical])}-{side_words[horizontal]}"
+        corner = self.corner(move)
         angle = self.degrees(move.angle)
         dist = self.length(move.distance)
-        above = "above" if vertical == "up" else "below"
+        above = self.pick(("above", "upward from")) if vertical == "up" else self.pick(("below", "downward from"))
         plane = f"the {move.plane} plane"
         frame_plane = self.pick((f"within {plane}, {frame}", f"in {plane}, {frame}"))
         if frame.startswith("in the "):
-            frame_plane = self.pick((frame_plane, f"in {plane} of {frame[3:]}"))
+            frame_plane = self.pick((frame_plane, f"in {plane} of {frame[3:]}", f"in {frame[3:]} {move.plane} plane"))
         return self.pick((
             f"fly {dist} toward the {corner} at {angle} from the horizontal, {frame_plane}",
             f"move diagonally {vertical} and {AXIS_WORDS[horizontal][0]} at {angle} {above} the horizontal for {dist}, {frame_plane}",
@@ -184,6 +191,8 @@ class Realiser:
             f"{frame_plane}, fly {dist} in the {corner} direction at an angle of {angle} from the horizontal axis",
             f"fly in the {corner} direction {frame_plane} at {angle} from the horizontal axis for a distance of {dist}",
             f"{frame_plane}, move in the {corner} direction, keeping a {int(move.angle)}-degree angle to the horizontal, for {dist}",
+            f"fly {dist} along a line {angle} {above} the horizontal, heading toward the {corner}, {frame_plane}",
+            f"{frame_plane}, cover {dist} toward the {corner}, tilted {angle} {above} the horizontal",
         ))
 
     def turn(self, turn: Turn, framed: bool = False) -> str:
@@ -380,18 +389,23 @@ class Realiser:
         side = first.side
         parts = [self.pick((f"fly a figure 8 on a flat horizontal plane with {self.length_adjective(side)} squares",
                             f"trace a figure-eight made of two {self.length_adjective(side)} squares on a level plane",
-                            f"fly a figure-of-8 pattern of two adjoining squares, each side {self.length(side)}"))]
-        for name, square in (("first", first), ("second", second)):
+                            f"fly a figure-of-8 pattern of two adjoining squares, each side {self.length(side)}",
+                            f"fly a level figure-8 path of two {self.length_adjective(side)} squares"))]
+        # the squares are called first and second, or after the side they lie on
+        names = ("first", "second") if self.chance(0.5) else (first.quadrant[0], second.quadrant[0])
+        for name, square in zip(names, (first, second)):
             where = self.pick(QUADRANT_NAMES[square.quadrant])
             start = self.direction(square.legs[0], "world", square.compass_words).replace("to the ", "")
             parts.append(self.pick((f"the {name} square is on your {where} side and starts by moving {start}",
                                     f"the {name} square lies to your {where}; begin it by flying {start}",
-                                    f"put the {name} square on your {where} side, starting {start}")))
+                                    f"put the {name} square on your {where} side, starting {start}",
+                                    f"the {name} square sits to your {where}, and its first leg goes {start}",
+                                    f"fly the {name} square on your {where} side, starting by moving {start}")))
         if first.heading == second.heading:
             if first.heading != "none" or self.chance(0.3):
                 parts.append(self.heading_rule(first.heading, both=True))
         else:
-            for name, square in (("first", first), ("second", second)):
+            for name, square in zip(names, (first, second)):
                 parts.append(f"for the {name} square, {self.heading_rule(square.heading)}")
         return parts[0] + ". " + ". ".join(capitalise(p) for p in parts[1:])
 
@@ -439,10 +453,12 @@ class Realiser:
                     purposes = TURN_PURPOSES if isinstance(step, Turn) else \
                         DIAGONAL_PURPOSES if step.angle is not None else \
                         CLIMB_PURPOSES if step.direction == "up" else MOVE_PURPOSES
-                    text += " " + self.pick(purposes).format(thing=scenario)
+                    corner = self.corner(step) if isinstance(step, Move) and step.angle is not None else ""
+                    text += " " + self.pick(purposes).format(thing=scenario, corner=corner)
                 if scenario and isinstance(step, Move) and step.angle is None and step.direction not in ("up", "down") \
                         and self.chance(0.2):
-                    text += ", " + self.pick(HOLD_PHRASES)
+                    text = f"{self.pick(LEADING_HOLD_PHRASES)}, {text}" if self.chance(0.4) else \
+                        f"{text}, {self.pick(HOLD_PHRASES)}"
                 pieces.append(("simple", text))
             index += 1
         return pieces
@@ -475,6 +491,12 @@ class Realiser:
         body = self._join(self._pieces(stated, thing))
         tone = self.rng.randrange(4)
         opener = self.pick(OPENERS).format(site=site)
+        first_move = next((s for s in spec.steps if isinstance(s, (Move, Square))), None)
+        if isinstance(first_move, Move) and first_move.angle is not None and self.chance(0.4):
+            opener = self.pick(("Inspect the {corner} corner of {thing} at {site}.",
+                                "The {corner} corner of {thing} at {site} needs a closer look.",
+                                "Photograph the {corner} corner of {thing} at {site}.")).format(
+                corner=self.corner(first_move), thing=thing, site=site)
         closer = self.pick(CLOSERS).format(thing=thing)
         if tone == 0:
             return f"{opener} {body}"

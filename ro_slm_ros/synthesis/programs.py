@@ -30,9 +30,9 @@ BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), 
 LEG_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "opposite": "math.degrees(math.atan2(dy, dx)) + 180",
                "inside": "math.degrees(math.atan2(next_dy, next_dx))"}
 # A square described by its relation to the square before it derives its legs from that square's.
-# A figure-8's second square lies in the opposite quadrant and turns the other way: starting
-# against the first square's first leg it is the first one negated, starting against its second
-# leg it is the first one's legs in reverse order.
+# A figure-8's second square lies in the opposite quadrant. Flown straight on through the crossing
+# (it starts against the first square's second leg) it turns the other way and is the first one's
+# legs in reverse order; started against the first square's first leg it is the first one negated.
 LEGS_FROM_PREVIOUS = {"repeat": None,
                       "reverse": "legs = [(-dx, -dy) for dx, dy in reversed(legs)]",
                       "mirror-x": "legs = [(dx, -dy) for dx, dy in legs]",

@@ -202,6 +202,9 @@ class SamplerConfig:
         "square": 0.25, "square-heading": 0.25, "square-repeat": 0.1, "square-reverse": 0.1,
         "square-mirror": 0.08, "square-shift": 0.08, "square-altitudes": 0.06, "figure-8": 0.08})
     frame_omission: float = 0.1
+    # share of figure-8s whose second square goes straight on through the crossing (so the two
+    # squares turn opposite ways); the others start it against the first square's first leg
+    figure8_crossing: float = 0.5
 
 
 COMPLEXITY = {"square": "Low", "square-heading": "Medium", "square-repeat": "Medium",
@@ -327,7 +330,12 @@ class TaskSampler:
             if rng.random() < 0.3:
                 rules[1] = rng.choice(("none", "travel", "inside", "opposite"))
             for index, (corner, rule) in enumerate(zip((quadrant, other), rules)):
-                start = rng.choice(corner)
+                if index == 0:
+                    start = rng.choice(corner)
+                elif rng.random() < self.config.figure8_crossing:
+                    start = legs[3]
+                else:
+                    start = OPPOSITE[legs[0]]
                 turn = corner[1] if start == corner[0] else corner[0]
                 legs = (start, turn, OPPOSITE[start], OPPOSITE[turn])
                 steps.append(self._square(side, legs=legs, heading=rule, quadrant=corner,

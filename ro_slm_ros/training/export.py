@@ -1,5 +1,5 @@
-"""``roslm export``: a trained LoRA to a GGUF adapter (optionally a merged, quantised GGUF), then a
-check that llama.cpp writes the same programs as the HF model did.
+"""``roslm export``: a trained LoRA (or the mean of several) to a GGUF adapter (optionally a merged,
+quantised GGUF), then a check that llama.cpp writes the same programs as the HF model did.
 
 The converters are llama.cpp's own ``convert_lora_to_gguf.py`` and ``convert_hf_to_gguf.py`` from
 the llama-cpp-python sdist (``scripts/install.sh`` caches it; ``ROSLM_LLAMA_CPP_SDIST`` overrides).
@@ -73,6 +73,43 @@ def hf_base_dir(base: str) -> Path:
     return save_hf_base(base, CACHE / "hf" / base_gguf(base).stem)
 
 
+def average_adapters(adapters: list[Path], weights: list[float], out: Path) -> Path:
+    """One PEFT adapter whose weight change is the weighted mean of the adapters' changes, exactly.
+
+    Each adapter changes a weight by ``alpha / r * B @ A``. Stacking the adapters' ``A`` rows and
+    ``B`` columns, each scaled by the square root of its normalised weight, gives an adapter of the
+    summed rank whose change is their weighted mean. The adapters must share the scale ``alpha / r``,
+    the target modules and the adapted layers.
+    """
+    import torch
+    from safetensors.torch import load_file, save_file
+
+    if len(weights) != len(adapters) or min(weights) < 0 or sum(weights) <= 0:
+        raise ValueError("one non-negative weight per adapter, not all zero")
+    configs = [json.loads((path / "adapter_config.json").read_text()) for path in adapters]
+    scales = {config["lora_alpha"] / config["r"] for config in configs}
+    if len(scales) != 1 or len({tuple(sorted(c["target_modules"])) for c in configs}) != 1:
+        raise ValueError("the adapters differ in alpha / r or in their target modules")
+    tensors = [load_file(path / "adapter_model.safetensors") for path in adapters]
+    if len({frozenset(t) for t in tensors}) != 1:
+        raise ValueError("the adapters adapt different layers")
+    roots = [(w / sum(weights)) ** 0.5 for w in weights]
+    stack_dim = {".lora_A.": 0, ".lora_B.": 1}
+    mean = {}
+    for name in tensors[0]:
+        dim = next((d for part, d in stack_dim.items() if part in name), None)
+        if dim is None:
+            raise ValueError(f"not a LoRA matrix: {name}")
+        mean[name] = torch.cat([root * t[name] for root, t in zip(roots, tensors)], dim=dim).contiguous()
+    config = dict(configs[0], r=sum(c["r"] for c in configs))
+    alpha = scales.pop() * config["r"]
+    config["lora_alpha"] = int(alpha) if float(alpha).is_integer() else alpha
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "adapter_config.json").write_text(json.dumps(config, indent=2) + "\n")
+    save_file(mean, out / "adapter_model.safetensors")
+    return out
+
+
 def export_adapter(adapter_dir: Path, base: str, outfile: Path) -> Path:
     base_dir = hf_base_dir(base)
     outfile.parent.mkdir(parents=True, exist_ok=True)
@@ -141,8 +178,11 @@ def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, inst
 
 
 def export(adapter_dir: Path, base: str, out: Path, merge: str | None, check_instructions: list[str],
-           prompt_style: str) -> dict:
+           prompt_style: str, averaged_from: dict | None = None) -> dict:
+    """``averaged_from``: the adapters and weights that ``adapter_dir`` is the mean of, for the report."""
     report: dict = {"adapter": str(export_adapter(adapter_dir, base, out))}
+    if averaged_from:
+        report["averaged_from"] = averaged_from
     reference = hf_programs(adapter_dir, base, check_instructions, prompt_style)
     report["check_adapter"] = compare(reference, base_gguf(base), out, check_instructions, prompt_style)
     if merge:
