@@ -119,7 +119,7 @@ def train(config: GRPOConfig) -> Path:
             torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
             optimizer.step()
             optimizer.zero_grad(set_to_none=True)
-            record["loss"] = round(float(loss), 4)
+            record["loss"] = round(loss.item(), 4)
         history.append(record)
         window = history[-10:]
         progress.set_postfix(reward=f"{statistics.fmean(h['reward_mean'] for h in window):.2f}")
