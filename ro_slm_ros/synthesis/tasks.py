@@ -329,15 +329,15 @@ class TaskSampler:
             rules = [rng.choice(("none", "travel", "travel", "inside", "opposite"))] * 2
             if rng.random() < 0.3:
                 rules[1] = rng.choice(("none", "travel", "inside", "opposite"))
-            for index, (corner, rule) in enumerate(zip((quadrant, other), rules)):
-                if index == 0:
-                    start = rng.choice(corner)
-                elif rng.random() < self.config.figure8_crossing:
-                    start = legs[3]
-                else:
-                    start = OPPOSITE[legs[0]]
-                turn = corner[1] if start == corner[0] else corner[0]
-                legs = (start, turn, OPPOSITE[start], OPPOSITE[turn])
-                steps.append(self._square(side, legs=legs, heading=rule, quadrant=corner,
-                                          relation="figure-8" if index else None))
+            start = rng.choice(quadrant)
+            turn = quadrant[1] if start == quadrant[0] else quadrant[0]
+            first = self._square(side, legs=(start, turn, OPPOSITE[start], OPPOSITE[turn]), heading=rules[0],
+                                 quadrant=quadrant)
+            # the second square lies in the opposite quadrant: straight on through the crossing it
+            # is the first one's legs in reverse order, otherwise the first one's legs negated
+            if rng.random() < self.config.figure8_crossing:
+                legs = tuple(reversed(first.legs))
+            else:
+                legs = tuple(OPPOSITE[leg] for leg in first.legs)
+            steps += [first, self._square(side, legs=legs, heading=rules[1], quadrant=other, relation="figure-8")]
         return TaskSpec(family, COMPLEXITY[family], tuple(steps), held)
