@@ -1,8 +1,31 @@
+import re
+from collections import defaultdict
 from glob import glob
+from pathlib import Path
 
 from setuptools import find_packages, setup
 
 package_name = "ro_slm_ros"
+
+
+def shipped_model_files() -> list[tuple[str, list[str]]]:
+    """models/default.yaml, the model card, and the files default.yaml names inside this package.
+
+    The keys are read with a regex, not yaml, so that building needs nothing beyond setuptools.
+    A ``pip:`` path or ``null`` names nothing to install; a named file that is missing is an error.
+    """
+    named = re.findall(r"""^(?:base|lora):[ \t]*["']?([^"'#\s]+)""",
+                       Path("models/default.yaml").read_text(), flags=re.MULTILINE)
+    files = ["models/default.yaml", "models/README.md"]
+    files += [path for path in named if not path.startswith("pip:") and path not in ("null", "~")]
+    missing = [path for path in files if not Path(path).is_file()]
+    if missing:
+        raise SystemExit(f"models/default.yaml names missing files: {', '.join(missing)}")
+    by_folder = defaultdict(list)
+    for path in files:
+        by_folder[f"share/{package_name}/{Path(path).parent.as_posix()}"].append(path)
+    return sorted(by_folder.items())
+
 
 setup(
     name=package_name,
@@ -13,7 +36,7 @@ setup(
         (f"share/{package_name}", ["package.xml"]),
         (f"share/{package_name}/config", glob("config/*.yaml")),
         (f"share/{package_name}/suites", glob("suites/*")),
-        (f"share/{package_name}/models", glob("models/*.yaml") + glob("models/*.gguf") + glob("models/*.md")),
+        *shipped_model_files(),
     ],
     python_requires=">=3.10",
     install_requires=[
@@ -26,7 +49,7 @@ setup(
     ],
     extras_require={
         # llama_cpp.server: the local OpenAI-compatible endpoint that the tests talk to.
-        "test": ["pytest", "fastapi", "uvicorn", "sse-starlette", "starlette-context", "pydantic-settings"],
+        "test": ["pytest", "hypothesis", "fastapi", "uvicorn", "sse-starlette", "starlette-context", "pydantic-settings"],
         "train": ["torch==2.13.0", "transformers==5.27.0", "peft==0.22.0", "gguf", "sentencepiece", "safetensors"],
     },
     zip_safe=True,

@@ -18,13 +18,21 @@
     model.max_tokens: 384
     # sampling seed
     model.seed: 0
+    # self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight
+    model.max_candidates: 0
+    # self-correction: seconds after which no further program is drawn
+    model.correction_budget_s: 15.0
+    # self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...)
+    model.correction_temperature: 0.7
+    # share of clean candidates that must agree on the chosen plan before it counts as certain
+    model.min_agreement: 0.5
     # 'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot
     vehicle.backend: "sim"
     # topic and service prefix of the roslm_sim_vehicle node
     vehicle.sim_prefix: "/roslm_sim"
     # pymavlink connection: udp:, udpin:, udpout:, tcp: or a serial device[,baud]
     vehicle.mavlink_url: "udpin:127.0.0.1:14540"
-    # seconds to wait for the first pose or heartbeat
+    # seconds a backend waits for a TCP connection or a first pose before a call fails; the node itself starts at once and reports waiting_for_vehicle until the vehicle is ready
     vehicle.connect_timeout_s: 10.0
     # a setpoint counts as reached within this distance
     vehicle.position_tolerance_m: 0.3
@@ -52,6 +60,10 @@
     safety.deviation_tolerance_deg: 10.0
     # after an abort or failure: 'hold' the position or 'land'
     safety.on_abort: "hold"
+    # a plan with consistency findings or low agreement waits for its id on roslm/confirm instead of flying or being rejected
+    safety.confirm_on_doubt: false
+    # seconds a doubtful plan waits for confirmation before it is rejected
+    safety.confirm_timeout_s: 30.0
     # most statements one program may execute
     executor.max_statements: 10000
     # most skill calls one program may make

@@ -4,7 +4,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import yaml
@@ -29,8 +28,16 @@ def check(args: argparse.Namespace) -> int:
     params = config.load_params(args.params)
     start = VehicleState.from_pose(*args.start) if args.start else BENCHMARK_START
     runner = MissionRunner(SimulatedVehicle(start), config.safety_limits(params), config.execution_limits(params))
+    limit = runner.limits.max_text_chars
+    raw = Path(args.file).read_bytes()
     try:
-        plan = runner.preflight(Path(args.file).read_text())
+        if len(raw) > 4 * limit:  # a UTF-8 character is at most 4 bytes
+            raise Rejected(f"file of {len(raw)} bytes exceeds the program limit of {limit} characters")
+        try:
+            source = raw.decode("utf-8")
+        except UnicodeDecodeError as err:
+            raise Rejected(f"{args.file} is not UTF-8 text (byte {err.start})") from None
+        plan = runner.preflight(source)
     except Rejected as err:
         print(f"REJECTED: {err}")
         return 1
@@ -43,56 +50,37 @@ def check(args: argparse.Namespace) -> int:
 
 def demo(args: argparse.Namespace) -> int:
     """roslm_sim_vehicle + roslm_node with the shipped model, in one process, on one instruction."""
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from std_msgs.msg import String
 
-    from .node import TERMINAL_STATES, RoslmNode
-    from .sim_vehicle_node import SimVehicleNode
+    from .composition import LocalGraph
 
-    rclpy.init()
-    executor = SingleThreadedExecutor()
-    sim = SimVehicleNode()
-    node = RoslmNode(parameter_overrides=[])
-    client = rclpy.create_node("roslm_demo_client")
-    statuses: list[dict] = []
-    client.create_subscription(String, "roslm/code", lambda m: print(f"--- code ---\n{m.data}\n------------"), 10)
-    client.create_subscription(String, "roslm/status", lambda m: statuses.append(json.loads(m.data)), 50)
-    instructions = client.create_publisher(String, "roslm/instruction", 10)
-    for each in (sim, node, client):
-        executor.add_node(each)
+    def show(status: dict) -> None:
+        if status["source"] != "vehicle":
+            print(f"status: {status['state']}: {status['detail']}")
+
+    graph = LocalGraph(on_status=show)
     try:
-        deadline = time.monotonic() + 5.0
-        while instructions.get_subscription_count() == 0 and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
         print(f"instruction: {args.instruction}")
-        instructions.publish(String(data=args.instruction))
-        deadline = time.monotonic() + args.timeout
-        shown = 0
-        while time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-            for status in statuses[shown:]:
-                print(f"status: {status['state']}: {status['detail']}")
-            shown = len(statuses)
-            if statuses and statuses[-1]["state"] in TERMINAL_STATES:
-                final = statuses[-1]
-                print("timings:", json.dumps(final["timings"]))
-                for number, action in enumerate(final.get("actions", []), start=1):
-                    print(f"flown action {number}: [dx, dy, dz, dyaw] = {action}")
-                x, y, z, yaw = sim.state().pose
-                print(f"vehicle now at x={x:.2f} y={y:.2f} z={z:.2f} yaw={yaw:.1f}")
-                return 0 if final["state"] == "done" else 1
-        print("timed out waiting for a terminal status")
-        return 1
+        graph.instructions.publish(String(data=args.instruction))
+        if not graph.spin_until(lambda: graph.terminal(), args.timeout):
+            print("timed out waiting for a terminal status")
+            return 1
+        final = graph.terminal()[0]
+        for code in graph.code:
+            print(f"--- code ---\n{code}\n------------")
+        print("timings:", json.dumps(final["timings"]))
+        for number, action in enumerate(final.get("actions", []), start=1):
+            print(f"flown action {number}: [dx, dy, dz, dyaw] = {action}")
+        x, y, z, yaw = graph.sim.state().pose
+        print(f"vehicle now at x={x:.2f} y={y:.2f} z={z:.2f} yaw={yaw:.1f}")
+        return 0 if final["state"] == "done" else 1
     finally:
-        for each in (client, node, sim):
-            each.destroy_node()
-        rclpy.try_shutdown()
+        graph.close()
 
 
 def evaluate(args: argparse.Namespace) -> int:
     from .evaluation.run import evaluate as run_evaluation
-    from .evaluation.sources import ChatEndpoint, GgufSource, OpenAISource, ReferenceSource
+    from .evaluation.sources import ChatEndpoint, GgufSource, OpenAISource, ReferenceSource, SelfCorrectingSource
 
     if args.source == "reference":
         source = ReferenceSource()
@@ -104,7 +92,11 @@ def evaluate(args: argparse.Namespace) -> int:
         if args.prompt_style:
             params["model.prompt_style"] = args.prompt_style
         params["model.temperature"] = args.temperature
-        source = GgufSource(LlamaCppModel.from_params(params))
+        if args.max_candidates is not None:
+            params["model.max_candidates"] = args.max_candidates
+        model = LlamaCppModel.from_params(params)
+        source = (SelfCorrectingSource(model, config.correction_settings(params)) if args.self_correct
+                  else GgufSource(model))
     else:
         endpoint = ChatEndpoint.from_env(args.base_url, args.api_model, args.api_key)
         source = OpenAISource(endpoint, args.temperature, args.corrective_rounds)
@@ -215,6 +207,9 @@ def build_parser() -> argparse.ArgumentParser:
     eval_cmd.add_argument("--api-key", help="API key (or OPENAI_API_KEY)")
     eval_cmd.add_argument("--corrective-rounds", type=int, default=0,
                           help="corrective GSCE: evaluate and refine up to N rounds (openai source)")
+    eval_cmd.add_argument("--self-correct", action="store_true",
+                          help="gguf source: choose programs as roslm_node does (model.max_candidates and friends)")
+    eval_cmd.add_argument("--max-candidates", type=int, help="override model.max_candidates for --self-correct")
     eval_cmd.add_argument("--out", type=Path, required=True)
     eval_cmd.set_defaults(run=evaluate)
 

@@ -13,6 +13,7 @@ from typing import Any, TypeVar
 
 import yaml
 
+from .correction import CorrectionSettings
 from .executor import ExecutionLimits
 from .preflight import SafetyLimits
 from .vehicles import Tolerance
@@ -39,10 +40,14 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("model.temperature", 0.0, "sampling temperature; 0 is greedy"),
     ParamSpec("model.max_tokens", 384, "most tokens generated per program"),
     ParamSpec("model.seed", 0, "sampling seed"),
+    ParamSpec("model.max_candidates", 0, "self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight"),
+    ParamSpec("model.correction_budget_s", 15.0, "self-correction: seconds after which no further program is drawn"),
+    ParamSpec("model.correction_temperature", 0.7, "self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...)"),
+    ParamSpec("model.min_agreement", 0.5, "share of clean candidates that must agree on the chosen plan before it counts as certain"),
     ParamSpec("vehicle.backend", "sim", "'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot", ("sim", "mavlink")),
     ParamSpec("vehicle.sim_prefix", "/roslm_sim", "topic and service prefix of the roslm_sim_vehicle node"),
     ParamSpec("vehicle.mavlink_url", "udpin:127.0.0.1:14540", "pymavlink connection: udp:, udpin:, udpout:, tcp: or a serial device[,baud]"),
-    ParamSpec("vehicle.connect_timeout_s", 10.0, "seconds to wait for the first pose or heartbeat"),
+    ParamSpec("vehicle.connect_timeout_s", 10.0, "seconds a backend waits for a TCP connection or a first pose before a call fails; the node itself starts at once and reports waiting_for_vehicle until the vehicle is ready"),
     ParamSpec("vehicle.position_tolerance_m", 0.3, "a setpoint counts as reached within this distance"),
     ParamSpec("vehicle.yaw_tolerance_deg", 3.0, "a heading counts as reached within this angle"),
     ParamSpec("vehicle.skill_timeout_margin_s", 10.0, "seconds added to a skill's expected duration before it times out"),
@@ -56,6 +61,8 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("safety.deviation_tolerance_m", 1.0, "abort when a reached position is this far from the plan"),
     ParamSpec("safety.deviation_tolerance_deg", 10.0, "abort when a reached heading is this far from the plan"),
     ParamSpec("safety.on_abort", "hold", "after an abort or failure: 'hold' the position or 'land'", ("hold", "land")),
+    ParamSpec("safety.confirm_on_doubt", False, "a plan with consistency findings or low agreement waits for its id on roslm/confirm instead of flying or being rejected"),
+    ParamSpec("safety.confirm_timeout_s", 30.0, "seconds a doubtful plan waits for confirmation before it is rejected"),
     ParamSpec("executor.max_statements", 10000, "most statements one program may execute"),
     ParamSpec("executor.max_skill_calls", 200, "most skill calls one program may make"),
     ParamSpec("executor.max_loop_iterations", 1000, "largest range() a program may use"),
@@ -141,6 +148,13 @@ def execution_limits(params: dict[str, Any]) -> ExecutionLimits:
         max_loop_iterations=int(params["executor.max_loop_iterations"]),
         max_wall_time_s=float(params["executor.max_wall_time_s"]),
     )
+
+
+def correction_settings(params: dict[str, Any]) -> CorrectionSettings:
+    return CorrectionSettings(max_candidates=int(params["model.max_candidates"]),
+                              budget_s=float(params["model.correction_budget_s"]),
+                              temperature=float(params["model.correction_temperature"]),
+                              seed=int(params["model.seed"]))
 
 
 def vehicle_tolerance(params: dict[str, Any]) -> Tolerance:

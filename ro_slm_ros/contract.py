@@ -106,6 +106,21 @@ def transition(before: tuple[float, float, float, float], after: tuple[float, fl
             wrap_delta(after[3] - before[3])]
 
 
+def skill_end_pose(name: str, args: tuple, pose: tuple[float, float, float, float],
+                   airborne: bool) -> tuple[float, float, float, float]:
+    """The (x, y, z, yaw) that motion skill ``name`` called with ``args`` at ``pose`` ends at."""
+    x, y, z, yaw = pose
+    if name == "fly_to":
+        return (*args[0], yaw)
+    if name == "set_yaw":
+        return (x, y, z, wrap_heading(args[0]))
+    if name == "takeoff":
+        return pose if airborne else (x, y, GROUND_Z_M - TAKEOFF_ALTITUDE_M, yaw)
+    if name == "land":
+        return (x, y, GROUND_Z_M, yaw)
+    raise ValueError(f"{name} is not a motion skill")
+
+
 def api_reference_markdown() -> str:
     """The skill table used by the system prompt and the README's API section."""
     lines = ["| call | returns | what it does |", "|---|---|---|"]

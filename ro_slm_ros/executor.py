@@ -4,6 +4,12 @@ Programs are parsed with ``ast`` and checked against a whitelist: any node type 
 ``_ALLOWED_NODES`` is rejected, so new Python syntax is never trusted by accident. Accepted programs
 are then *interpreted* node by node (never ``exec``), which lets every statement, loop trip, skill
 call and second of compute be counted and bounded.
+
+Nothing a program can write runs unbounded inside one Python call: every expression node counts as
+an operation (and the compute time is checked every few hundred), operations that walk containers
+(comparison, printing, formatting, min/max) first measure what they would walk, strings and the
+printed output are capped, constants are bounded when parsed, and nesting is bounded so that
+neither parsing nor interpretation can exhaust the stack.
 """
 from __future__ import annotations
 
@@ -16,6 +22,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from .contract import SKILLS
+from .errors import ProgramAborted, SkillError
 
 
 class ProgramRejected(Exception):
@@ -37,14 +44,6 @@ class ProgramError(Exception):
         super().__init__(where + message)
 
 
-class ProgramAborted(Exception):
-    """The run was cancelled from outside (operator abort)."""
-
-
-class SkillError(Exception):
-    """A vehicle backend could not carry out a skill (raised by backends)."""
-
-
 @dataclass(frozen=True)
 class ExecutionLimits:
     max_statements: int = 10_000
@@ -53,6 +52,13 @@ class ExecutionLimits:
     # Time spent interpreting, excluding the time the vehicle takes to carry out skills.
     max_wall_time_s: float = 2.0
     max_source_chars: int = 20_000
+    # Expression nodes evaluated: bounds the work inside one statement (comprehension filters too).
+    max_operations: int = 1_000_000
+
+    @property
+    def max_text_chars(self) -> int:
+        """Longest text read at all: the program plus the markdown around it."""
+        return 2 * self.max_source_chars
 
 
 MATH_FUNCTIONS = frozenset({
@@ -95,13 +101,42 @@ _ALLOWED_NODES: frozenset[type] = frozenset({
     ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE,
 })
 _FORMAT_SPEC = re.compile(r"^[<>^]?\d{0,2}(\.\d{1,2})?[fdeg%]?$")
-_FENCE = re.compile(r"```[ \t]*([A-Za-z0-9_+-]*)[ \t]*\n(.*?)(?:```|\Z)", re.DOTALL)
+# Possessive quantifiers: the info string after a fence is matched without backtracking, so a long
+# run of spaces costs one pass, not a quadratic search.
+_FENCE_INFO = re.compile(r"[ \t]*+([A-Za-z0-9_+-]*+)[ \t]*+\n")
+_FENCE = "```"
 _MAX_NUMBER = 1e9
+MAX_NESTING = 100
+MAX_COMPREHENSION_LOOPS = 4
+MAX_STRING_CHARS = 1_000
+MAX_OUTPUT_CHARS = 10_000
+# Containers that comparison, printing, formatting or min/max may walk.
+MAX_WALKED_ELEMENTS = 10_000
+MAX_ROUND_DIGITS = 15
+_TIME_CHECK_EVERY = 256
+
+
+def _fenced_blocks(text: str) -> list[tuple[str, str]]:
+    """(info, body) of each fenced block, in one linear pass; an unclosed block runs to the end."""
+    blocks = []
+    position = 0
+    while (start := text.find(_FENCE, position)) >= 0:
+        info_start = start + len(_FENCE)
+        info = _FENCE_INFO.match(text, info_start)
+        if info is None:
+            position = info_start
+            continue
+        end = text.find(_FENCE, info.end())
+        blocks.append((info.group(1), text[info.end():] if end < 0 else text[info.end():end]))
+        if end < 0:
+            break
+        position = end + len(_FENCE)
+    return blocks
 
 
 def strip_code_fences(text: str) -> str:
     """Return the code of the first fenced block (preferring python), or the text itself."""
-    blocks = _FENCE.findall(text)
+    blocks = _fenced_blocks(text)
     if not blocks:
         return text.strip()
     for lang, body in blocks:
@@ -133,8 +168,19 @@ def _check_node(node: ast.AST) -> None:
     elif isinstance(node, ast.Call):
         _check_call(node)
     elif isinstance(node, ast.Constant):
-        if not isinstance(node.value, (int, float, str, bool, type(None))):
-            raise ProgramRejected(f"constant of type {type(node.value).__name__} is not allowed", node)
+        value = node.value
+        if not isinstance(value, (int, float, str, bool, type(None))):
+            raise ProgramRejected(f"constant of type {type(value).__name__} is not allowed", node)
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and not (
+                math.isfinite(value) and abs(value) <= _MAX_NUMBER):
+            raise ProgramRejected(f"number out of range (|x| > {_MAX_NUMBER:g})", node)
+        if isinstance(value, str):
+            if len(value) > MAX_STRING_CHARS:
+                raise ProgramRejected(f"string constant longer than {MAX_STRING_CHARS} characters", node)
+            try:
+                value.encode("utf-8")
+            except UnicodeEncodeError:
+                raise ProgramRejected("string constant is not valid Unicode (lone surrogate)", node) from None
     elif isinstance(node, ast.For):
         if node.orelse:
             raise ProgramRejected("for/else is not allowed", node)
@@ -143,6 +189,9 @@ def _check_node(node: ast.AST) -> None:
         if not (over_range or isinstance(node.iter, (ast.List, ast.Tuple))):
             raise ProgramRejected("for loops must iterate over range(...) or a literal list", node.iter)
         _check_loop_variable(node.target, "a for loop")
+    elif isinstance(node, ast.ListComp):
+        if len(node.generators) > MAX_COMPREHENSION_LOOPS:
+            raise ProgramRejected(f"a comprehension may have at most {MAX_COMPREHENSION_LOOPS} 'for' clauses", node)
     elif isinstance(node, ast.comprehension):
         _check_loop_variable(node.target, "a comprehension")
     elif isinstance(node, (ast.Assign, ast.AugAssign)):
@@ -211,8 +260,20 @@ def _check_call(node: ast.Call) -> None:
     raise ProgramRejected("only aw.*, math.* and whitelisted builtins can be called", node)
 
 
+def _check_nesting(tree: ast.AST) -> None:
+    """Reject trees nested deeper than MAX_NESTING (checked without recursion)."""
+    stack = [(tree, 0)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_NESTING:
+            raise ProgramRejected(f"expression or block nested deeper than {MAX_NESTING} levels", node)
+        stack.extend((child, depth + 1) for child in ast.iter_child_nodes(node))
+
+
 def parse_program(source: str, limits: ExecutionLimits = ExecutionLimits()) -> ast.Module:
     """Parse and whitelist-check a program (markdown fences are stripped first)."""
+    if len(source) > limits.max_text_chars:
+        raise ProgramRejected(f"program text is longer than {limits.max_text_chars} characters")
     code = strip_code_fences(source)
     if len(code) > limits.max_source_chars:
         raise ProgramRejected(f"program is longer than {limits.max_source_chars} characters")
@@ -222,6 +283,11 @@ def parse_program(source: str, limits: ExecutionLimits = ExecutionLimits()) -> a
         tree = ast.parse(code, mode="exec")
     except SyntaxError as err:
         raise ProgramRejected(f"line {err.lineno}, col {err.offset}: syntax error: {err.msg}") from None
+    except UnicodeError:
+        raise ProgramRejected("program text is not valid Unicode (lone surrogate)") from None
+    except (ValueError, RecursionError, MemoryError) as err:
+        raise ProgramRejected(f"program cannot be parsed: {type(err).__name__}: {err}") from None
+    _check_nesting(tree)
     called = {id(node.func) for node in ast.walk(tree) if isinstance(node, ast.Call)}
     for node in ast.walk(tree):
         _check_node(node)
@@ -243,6 +309,22 @@ def _bounded(value: Any, node: ast.AST) -> Any:
         if not math.isfinite(value) or abs(value) > _MAX_NUMBER:
             raise ProgramError(f"number out of range (|x| > {_MAX_NUMBER:g})", node)
     return value
+
+
+def _walk_size(value: Any, limit: int, node: ast.AST) -> int:
+    """Elements that walking ``value`` visits, or ProgramError past ``limit`` (cycles included)."""
+    visited = 0
+    stack = [value]
+    while stack:
+        item = stack.pop()
+        visited += 1
+        if visited > limit:
+            raise ProgramError(f"value too large to walk (more than {limit} elements)", node)
+        if isinstance(item, (list, tuple)):
+            stack.extend(item)
+        elif isinstance(item, str):
+            visited += len(item) // 64
+    return visited
 
 
 class _Break(Exception):
@@ -285,6 +367,8 @@ class Interpreter:
         self._vars: dict[str, Any] = {}
         self._math_imported = False
         self._run = ProgramRun(output=[])
+        self._output_chars = 0
+        self._operations = 0
         self._started = 0.0
         self._skill_time = 0.0
 
@@ -311,9 +395,21 @@ class Interpreter:
         self._run.statements += 1
         if self._run.statements > self._limits.max_statements:
             raise ProgramError(f"more than {self._limits.max_statements} statements executed", node)
+        self._check_time(node)
+
+    def _check_time(self, node: ast.AST) -> None:
         compute = time.monotonic() - self._started - self._skill_time
         if compute > self._limits.max_wall_time_s:
             raise ProgramError(f"program ran longer than {self._limits.max_wall_time_s:g} s", node)
+
+    def _operation(self, node: ast.AST) -> None:
+        self._operations += 1
+        if self._operations > self._limits.max_operations:
+            raise ProgramError(f"more than {self._limits.max_operations} operations", node)
+        if self._operations % _TIME_CHECK_EVERY == 0:
+            if self._cancel is not None and self._cancel.is_set():
+                raise ProgramAborted("aborted")
+            self._check_time(node)
 
     def _statement(self, stmt: ast.stmt) -> None:
         if isinstance(stmt, ast.Expr):
@@ -323,10 +419,7 @@ class Interpreter:
             for target in stmt.targets:
                 self._assign(target, value)
         elif isinstance(stmt, ast.AugAssign):
-            current = self._eval(ast.copy_location(
-                ast.Name(stmt.target.id, ast.Load()) if isinstance(stmt.target, ast.Name)
-                else ast.Subscript(stmt.target.value, stmt.target.slice, ast.Load()), stmt))
-            self._assign(stmt.target, self._binary(stmt.op, current, self._eval(stmt.value), stmt))
+            self._augmented_assign(stmt)
         elif isinstance(stmt, ast.For):
             self._for(stmt)
         elif isinstance(stmt, ast.If):
@@ -349,6 +442,21 @@ class Interpreter:
             except _Continue:
                 continue
 
+    def _augmented_assign(self, stmt: ast.AugAssign) -> None:
+        """``t op= v``: the container and the index of ``L[i] += v`` are evaluated once, as in Python."""
+        target = stmt.target
+        if isinstance(target, ast.Name):
+            current = self._name(target)
+            self._vars[target.id] = self._binary(stmt.op, current, self._eval(stmt.value), stmt)
+            return
+        container = self._eval(target.value)
+        if not isinstance(container, list):
+            raise ProgramError("only list items can be assigned", target)
+        index = self._index(container, self._eval(target.slice), target)
+        current = container[index]
+        result = self._binary(stmt.op, current, self._eval(stmt.value), stmt)
+        container[index] = result
+
     def _assign(self, target: ast.AST, value: Any) -> None:
         if isinstance(target, ast.Name):
             self._vars[target.id] = value
@@ -365,6 +473,7 @@ class Interpreter:
 
     # expressions
     def _eval(self, node: ast.expr) -> Any:
+        self._operation(node)
         if isinstance(node, ast.Constant):
             return node.value
         if isinstance(node, ast.Name):
@@ -388,10 +497,12 @@ class Interpreter:
             left = self._eval(node.left)
             for op, right_node in zip(node.ops, node.comparators):
                 right = self._eval(right_node)
+                self._walked(left, node)
+                self._walked(right, node)
                 try:
                     if not _COMPARE[type(op)](left, right):
                         return False
-                except TypeError as err:
+                except (TypeError, RecursionError) as err:
                     raise ProgramError(str(err), node) from None
                 left = right
             return True
@@ -412,7 +523,7 @@ class Interpreter:
         if isinstance(node, ast.ListComp):
             return self._list_comprehension(node)
         if isinstance(node, ast.JoinedStr):
-            return "".join(self._format(part) for part in node.values)
+            return self._capped("".join(self._format(part) for part in node.values), node)
         raise ProgramError(f"{type(node).__name__} cannot be evaluated", node)
 
     def _list_comprehension(self, node: ast.ListComp) -> list:
@@ -440,10 +551,25 @@ class Interpreter:
             self._vars = outer
         return items
 
+    def _walked(self, value: Any, node: ast.AST) -> None:
+        """Count the elements that a comparison, print or format of ``value`` walks."""
+        if isinstance(value, (list, tuple)):
+            size = _walk_size(value, MAX_WALKED_ELEMENTS, node)
+            self._operations += size
+            if self._operations > self._limits.max_operations:
+                raise ProgramError(f"more than {self._limits.max_operations} operations", node)
+
+    @staticmethod
+    def _capped(text: str, node: ast.AST) -> str:
+        if len(text) > MAX_STRING_CHARS:
+            raise ProgramError(f"string longer than {MAX_STRING_CHARS} characters", node)
+        return text
+
     def _format(self, part: ast.expr) -> str:
         if isinstance(part, ast.Constant):
             return str(part.value)
         value = self._eval(part.value)
+        self._walked(value, part)
         if part.format_spec is None:
             return str(value)
         try:
@@ -506,9 +632,18 @@ class Interpreter:
         return self._skill(func.attr, args, node)
 
     def _builtin(self, name: str, args: list[Any], node: ast.Call) -> Any:
+        for arg in args:
+            self._walked(arg, node)
         if name == "print":
-            self._run.output.append(" ".join(str(a) for a in args))
+            line = " ".join(str(a) for a in args)
+            self._output_chars += len(line) + 1
+            if self._output_chars > MAX_OUTPUT_CHARS:
+                raise ProgramError(f"program printed more than {MAX_OUTPUT_CHARS} characters", node)
+            self._run.output.append(line)
             return None
+        if name == "round" and len(args) == 2 and not (
+                isinstance(args[1], int) and not isinstance(args[1], bool) and abs(args[1]) <= MAX_ROUND_DIGITS):
+            raise ProgramError(f"round() takes at most {MAX_ROUND_DIGITS} digits", node)
         if name == "reversed":
             if len(args) != 1 or not isinstance(args[0], (list, tuple)):
                 raise ProgramError("reversed() takes one list or tuple", node)
@@ -516,6 +651,8 @@ class Interpreter:
         if name == "range":
             if not 1 <= len(args) <= 3 or any(isinstance(a, bool) or not isinstance(a, int) for a in args):
                 raise ProgramError("range() takes 1 to 3 integers", node)
+            if args[-1] == 0 and len(args) == 3:
+                raise ProgramError("range() step must not be zero", node)
             trips = range(*args)
             if len(trips) > self._limits.max_loop_iterations:
                 raise ProgramError(f"range of {len(trips)} exceeds {self._limits.max_loop_iterations}", node)
@@ -524,7 +661,7 @@ class Interpreter:
             return _bounded(BUILTINS[name](*args), node)
         except ProgramError:
             raise
-        except (TypeError, ValueError, OverflowError) as err:
+        except (TypeError, ValueError, OverflowError, RecursionError) as err:
             raise ProgramError(f"{name}(): {err}", node) from None
 
     def _skill(self, name: str, args: list[Any], node: ast.Call) -> Any:

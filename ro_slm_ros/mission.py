@@ -6,10 +6,12 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from .contract import wrap_delta
-from .executor import ExecutionLimits, Interpreter, ProgramAborted, ProgramError, ProgramRejected, SkillError
-from .preflight import Plan, PlanRejected, SafetyLimits, SkillCall, SkillRecorder, actions_of, check_plan, dry_run
-from .vehicles import Tolerance, Vehicle
+from .contract import skill_end_pose, wrap_delta
+from .errors import ProgramAborted, SkillError
+from .executor import ExecutionLimits, Interpreter, ProgramError, ProgramRejected
+from .preflight import Plan, PlanRejected, SkillCall, SkillRecorder, actions_of, check_plan, dry_run
+from .safety import SafetyGuard, SafetyLimits
+from .vehicles import Tolerance, Vehicle, VehicleState
 
 ON_ABORT_CHOICES = ("hold", "land")
 
@@ -50,20 +52,27 @@ class MissionRunner:
         self.on_abort = on_abort
 
     def preflight(self, source: str) -> Plan:
+        """The verified plan of ``source`` from the vehicle's current state; Rejected otherwise."""
         try:
             plan = dry_run(source, self.vehicle.state(), self.limits)
             check_plan(plan, self.safety)
         except (ProgramRejected, ProgramError, PlanRejected) as err:
             raise Rejected(str(err)) from None
+        except SkillError as err:
+            raise Rejected(f"vehicle state unavailable: {err}") from None
         return plan
 
     def abort(self) -> None:
         self.vehicle.cancel.set()
 
     def execute(self, plan: Plan) -> Outcome:
-        """Fly a verified plan; every reached state is compared with the planned one."""
-        self.vehicle.cancel.clear()
-        recorder = SkillRecorder(self.vehicle, lambda index, call: self._check_deviation(plan, index, call))
+        """Fly a verified plan. Each skill call must match the plan's next call before it is sent,
+        and the state it reaches must match the planned one. The cancel flag is the caller's: an
+        abort that arrives at any time up to the end of the flight stops it."""
+        recorder = SkillRecorder(SafetyGuard(self.vehicle, self.safety),
+                                 after_call=lambda index, call: self._check_reached(plan, index, call),
+                                 before_call=lambda index, name, args, state: self._check_next(
+                                     plan, index, name, args, state))
         started = time.monotonic()
         try:
             Interpreter(recorder, self.limits, self.vehicle.cancel).run(plan.tree)
@@ -72,27 +81,44 @@ class MissionRunner:
             state, detail = "aborted", f"{err}; vehicle {self._after_abort()}"
         except (ProgramError, SkillError) as err:
             state, detail = "failed", f"{err}; vehicle {self._after_abort()}"
+        except Exception as err:  # whatever breaks in flight, the vehicle still gets the abort path
+            state, detail = "failed", f"internal error in flight: {err!r}; vehicle {self._after_abort()}"
         return Outcome(state, detail, actions_of(recorder.calls), time.monotonic() - started)
 
     def _after_abort(self) -> str:
+        """Hold (or land); what it says is true only of what the vehicle acknowledged."""
         self.vehicle.cancel.clear()
         try:
+            if not self.vehicle.state().airborne:
+                return "on the ground"
             self.vehicle.hold()
             if self.on_abort == "land" and self.vehicle.state().airborne:
                 self.vehicle.land()
                 return "landed"
         except (SkillError, ProgramAborted) as err:
             return f"could not {self.on_abort}: {err}"
+        except Exception as err:
+            return f"could not {self.on_abort}: internal error: {err!r}"
         return "holding"
 
-    def _check_deviation(self, plan: Plan, index: int, call: SkillCall) -> None:
-        if index >= len(plan.calls) or plan.calls[index].name != call.name:
-            raise DeviationError(f"skill call {index + 1} (aw.{call.name}) was not in the verified plan")
-        planned = plan.calls[index].after
-        position_error = math.dist(planned[:3], call.after[:3])
-        yaw_error = abs(wrap_delta(planned[3] - call.after[3]))
+    def _check_next(self, plan: Plan, index: int, name: str, args: tuple, state: VehicleState) -> None:
+        """Before the vehicle is commanded: the call must be the plan's next one, and its target,
+        computed from the live state, must be the planned target."""
+        if index >= len(plan.calls) or plan.calls[index].name != name:
+            raise DeviationError(f"skill call {index + 1} (aw.{name}) was not in the verified plan; "
+                                 "nothing was sent")
+        target = skill_end_pose(name, args, state.pose, state.airborne)
+        self._compare(plan.calls[index].after, target,
+                      f"skill call {index + 1} (aw.{name}) targets a pose that", "; nothing was sent")
+
+    def _check_reached(self, plan: Plan, index: int, call: SkillCall) -> None:
+        self._compare(plan.calls[index].after, call.after,
+                      f"after skill call {index + 1} (aw.{call.name}) the vehicle", "")
+
+    def _compare(self, planned: tuple, actual: tuple, what: str, consequence: str) -> None:
+        position_error = math.dist(planned[:3], actual[:3])
+        yaw_error = abs(wrap_delta(planned[3] - actual[3]))
         if position_error > self.deviation.position_m or yaw_error > self.deviation.yaw_deg:
             raise DeviationError(
-                f"after skill call {index + 1} (aw.{call.name}) the vehicle is {position_error:.2f} m and "
-                f"{yaw_error:.1f} deg from the plan (tolerance {self.deviation.position_m:g} m, "
-                f"{self.deviation.yaw_deg:g} deg)")
+                f"{what} is {position_error:.2f} m and {yaw_error:.1f} deg from the plan (tolerance "
+                f"{self.deviation.position_m:g} m, {self.deviation.yaw_deg:g} deg){consequence}")

@@ -1,6 +1,9 @@
 """Code models: instruction in, program text out. ``LlamaCppModel`` runs a GGUF on the CPU."""
 from __future__ import annotations
 
+import contextlib
+import io
+import logging
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,7 +42,30 @@ class Generation:
 
 
 class CodeModel(Protocol):
-    def generate(self, instruction: str) -> Generation: ...
+    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
+        """One program; ``temperature`` and ``seed`` override the model's own for this call."""
+
+
+_GGML_LOG_LEVEL_ERROR = 4
+_llama_log_callback = None  # kept referenced: llama.cpp holds a pointer to it
+
+
+def _route_llama_log() -> None:
+    """Send llama.cpp's own log to Python logging, errors only. Its ``verbose=False`` mode would
+    instead point the process's fd 1 and 2 at /dev/null while a model loads, and with them every
+    other thread's output (the node's log lines)."""
+    global _llama_log_callback
+    if _llama_log_callback is not None:
+        return
+    import llama_cpp
+
+    @llama_cpp.llama_log_callback
+    def forward(level, text, user_data):
+        if level == _GGML_LOG_LEVEL_ERROR:
+            logging.getLogger("llama_cpp").error(text.decode("utf-8", "replace").rstrip())
+
+    _llama_log_callback = forward
+    llama_cpp.llama_log_set(forward, None)
 
 
 class LlamaCppModel:
@@ -58,8 +84,11 @@ class LlamaCppModel:
         self.prompt_style = prompt_style
         self.temperature = temperature
         self.max_tokens = max_tokens
-        self._llm = Llama(model_path=str(model_path), lora_path=str(lora_path) if lora_path else None,
-                          n_threads=n_threads, n_ctx=n_ctx, seed=seed, verbose=False)
+        _route_llama_log()
+        with contextlib.redirect_stderr(io.StringIO()):  # the Python side of the verbose load report
+            self._llm = Llama(model_path=str(model_path), lora_path=str(lora_path) if lora_path else None,
+                              n_threads=n_threads, n_ctx=n_ctx, seed=seed, verbose=True)
+        self._llm.verbose = False
 
     @classmethod
     def from_params(cls, params: dict[str, Any]) -> "LlamaCppModel":
@@ -69,14 +98,15 @@ class LlamaCppModel:
                    params["model.n_ctx"], params["model.temperature"], params["model.max_tokens"],
                    params["model.seed"])
 
-    def generate(self, instruction: str) -> Generation:
+    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
         started = time.monotonic()
         first_token_at = None
         pieces: list[str] = []
         completion_tokens = 0
         stream = self._llm.create_chat_completion(
-            messages=chat_messages(instruction, self.prompt_style), temperature=self.temperature,
-            max_tokens=self.max_tokens, stream=True)
+            messages=chat_messages(instruction, self.prompt_style),
+            temperature=self.temperature if temperature is None else temperature,
+            max_tokens=self.max_tokens, seed=seed, stream=True)
         for chunk in stream:
             delta = chunk["choices"][0]["delta"].get("content")
             if delta:

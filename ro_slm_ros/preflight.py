@@ -6,8 +6,10 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from .contract import GROUND_Z_M, MOTION_SKILLS, transition
-from .executor import ExecutionLimits, Interpreter, parse_program
+from .contract import MOTION_SKILLS, transition
+from .errors import SkillError
+from .executor import ExecutionLimits, Interpreter, ProgramError, ProgramRejected, parse_program
+from .safety import SafetyLimits, altitude_violation, geofence_violation
 from .vehicles import Vehicle, VehicleState
 from .vehicles.kinematic import SimulatedVehicle
 
@@ -22,22 +24,13 @@ class PlanRejected(Exception):
 
 
 @dataclass(frozen=True)
-class SafetyLimits:
-    min_altitude_m: float = 1.0
-    max_altitude_m: float = 30.0
-    geofence_radius_m: float = 50.0
-    # (x_min, x_max, y_min, y_max) in world NED metres; replaces the radius when set.
-    geofence_box: tuple[float, float, float, float] | None = None
-    max_path_length_m: float = 300.0
-    max_actions: int = 40
-
-
-@dataclass(frozen=True)
 class SkillCall:
     name: str
     args: tuple[Any, ...]
     before: Pose
     after: Pose
+    # False for a call cut short by an abort or a failure; ``after`` is where the vehicle was then.
+    completed: bool = True
 
     @property
     def transition(self) -> list[float]:
@@ -52,13 +45,17 @@ class SkillCall:
 class SkillRecorder:
     """Stands between the interpreter and a vehicle and records every motion skill call.
 
-    ``after_call(index, call)`` runs after each motion call; raising from it stops the program.
+    ``before_call(index, name, args, state)`` runs before each motion call is sent to the vehicle,
+    ``after_call(index, call)`` after it; raising from either stops the program. A call cut short
+    by an exception is recorded (``completed=False``) with the pose the vehicle had reached.
     """
 
-    def __init__(self, vehicle: Vehicle, after_call: Callable[[int, SkillCall], None] | None = None):
+    def __init__(self, vehicle: Vehicle, after_call: Callable[[int, SkillCall], None] | None = None,
+                 before_call: Callable[[int, str, tuple[Any, ...], VehicleState], None] | None = None):
         self.vehicle = vehicle
         self.calls: list[SkillCall] = []
         self._after_call = after_call
+        self._before_call = before_call
 
     def __getattr__(self, name: str) -> Callable[..., Any]:
         if name in MOTION_SKILLS:
@@ -68,12 +65,25 @@ class SkillRecorder:
         raise AttributeError(name)
 
     def _motion(self, name: str, args: tuple[Any, ...]) -> None:
-        before = self.vehicle.state().pose
-        getattr(self.vehicle, name)(*args)
-        call = SkillCall(name, args, before, self.vehicle.state().pose)
+        state = self.vehicle.state()
+        if self._before_call is not None:
+            self._before_call(len(self.calls), name, args, state)
+        try:
+            getattr(self.vehicle, name)(*args)
+        except BaseException:
+            self._record_partial(name, args, state.pose)
+            raise
+        call = SkillCall(name, args, state.pose, self.vehicle.state().pose)
         self.calls.append(call)
         if self._after_call is not None:
             self._after_call(len(self.calls) - 1, call)
+
+    def _record_partial(self, name: str, args: tuple[Any, ...], before: Pose) -> None:
+        try:
+            reached = self.vehicle.state().pose
+        except SkillError:
+            return  # the link is gone: where the vehicle got to is unknown
+        self.calls.append(SkillCall(name, args, before, reached, completed=False))
 
     def actions(self) -> list[list[float]]:
         return actions_of(self.calls)
@@ -108,13 +118,22 @@ class Plan:
 
 
 def dry_run(source: str, start: VehicleState, limits: ExecutionLimits = ExecutionLimits()) -> Plan:
-    """Parse and run ``source`` on a shadow vehicle at ``start``. Raises ProgramRejected/ProgramError."""
-    tree = parse_program(source, limits)
-    shadow = SimulatedVehicle(start, realtime=False)
-    recorder = SkillRecorder(shadow)
-    run = Interpreter(recorder, limits).run(tree)
-    return Plan(ast.unparse(tree), tree, start, recorder.calls, shadow.trajectory,
-                shadow.model.time_s, run.output or [])
+    """Parse and run ``source`` on a shadow vehicle at ``start``.
+
+    Raises ProgramRejected or ProgramError, and nothing else: whatever else goes wrong becomes a
+    ProgramError, so that a program can only be refused, never crash its caller.
+    """
+    try:
+        tree = parse_program(source, limits)
+        shadow = SimulatedVehicle(start, realtime=False)
+        recorder = SkillRecorder(shadow)
+        run = Interpreter(recorder, limits).run(tree)
+        return Plan(ast.unparse(tree), tree, start, recorder.calls, shadow.trajectory,
+                    shadow.model.time_s, run.output or [])
+    except (ProgramRejected, ProgramError):
+        raise
+    except Exception as err:  # the interpreter's own bounds should make this unreachable
+        raise ProgramError(f"the program could not be rehearsed: {type(err).__name__}: {err}") from None
 
 
 def check_plan(plan: Plan, safety: SafetyLimits) -> None:
@@ -127,18 +146,10 @@ def check_plan(plan: Plan, safety: SafetyLimits) -> None:
     if plan.path_length_m > safety.max_path_length_m:
         raise PlanRejected(f"path of {plan.path_length_m:.1f} m exceeds {safety.max_path_length_m:g} m")
     for number, call in enumerate(plan.calls, start=1):
-        x, y, z, _ = call.after
-        altitude = GROUND_Z_M - z
-        if call.name != "land" and not safety.min_altitude_m <= altitude <= safety.max_altitude_m:
-            raise PlanRejected(
-                f"skill call {number} (aw.{call.name}) ends at altitude {altitude:.1f} m, outside "
-                f"[{safety.min_altitude_m:g}, {safety.max_altitude_m:g}] m")
+        problem = None if call.name == "land" else altitude_violation(safety, call.after[2])
+        if problem:
+            raise PlanRejected(f"skill call {number} (aw.{call.name}) ends where its {problem}")
     for _, x, y, _, _ in plan.trajectory:
-        if safety.geofence_box is not None:
-            x_min, x_max, y_min, y_max = safety.geofence_box
-            if not (x_min <= x <= x_max and y_min <= y <= y_max):
-                raise PlanRejected(f"point ({x:.1f}, {y:.1f}) leaves the geofence box {list(safety.geofence_box)}")
-        elif math.hypot(x, y) > safety.geofence_radius_m:
-            raise PlanRejected(
-                f"point ({x:.1f}, {y:.1f}) is {math.hypot(x, y):.1f} m from home, beyond the "
-                f"{safety.geofence_radius_m:g} m geofence")
+        problem = geofence_violation(safety, x, y)
+        if problem:
+            raise PlanRejected(problem)

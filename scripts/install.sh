@@ -3,8 +3,10 @@
 #
 # llama-cpp-python is compiled from source once and the wheel is cached in ROSLM_WHEEL_CACHE
 # (default ~/.cache/ro_slm_ros/wheels), keyed by CMAKE_ARGS. On x86_64 the default CMAKE_ARGS turn
-# off GGML_NATIVE: the native build crashes in ggml_backend_amx_mul_mat on AMX Xeons. Set CMAKE_ARGS
-# yourself to override (for a Jetson, for example: CMAKE_ARGS="-DGGML_CUDA=on").
+# off GGML_NATIVE (the native build crashes in ggml_backend_amx_mul_mat on AMX Xeons) and turn on
+# each AVX/AVX-512 extension that /proc/cpuinfo lists, so that the wheel never uses an instruction
+# the CPU lacks (AVX-512 code dies with SIGILL on an EPYC without it). Set CMAKE_ARGS yourself to
+# override (for a Jetson, for example: CMAKE_ARGS="-DGGML_CUDA=on").
 # Training needs torch 2.13.0 (a CPU build); roslm export needs the llama-cpp-python sdist (its
 # llama.cpp converters), which is cached in ~/.cache/ro_slm_ros/sdist.
 set -euo pipefail
@@ -13,7 +15,12 @@ cd "$(dirname "$0")/.."
 LLAMA_CPP_VERSION=0.3.36
 PYTHON=${PYTHON:-$(command -v python3.11 || command -v python3)}
 if [[ -z "${CMAKE_ARGS:-}" && "$(uname -m)" == "x86_64" ]]; then
-  CMAKE_ARGS="-DGGML_NATIVE=OFF -DGGML_AVX=ON -DGGML_AVX2=ON -DGGML_FMA=ON -DGGML_F16C=ON -DGGML_BMI2=ON -DGGML_AVX512=ON -DGGML_AVX512_VBMI=ON -DGGML_AVX512_VNNI=ON -DGGML_AVX512_BF16=ON"
+  cpu_flags=" $(grep -m1 '^flags' /proc/cpuinfo | cut -d: -f2) "
+  CMAKE_ARGS="-DGGML_NATIVE=OFF"
+  for pair in avx:AVX avx2:AVX2 fma:FMA f16c:F16C bmi2:BMI2 avx512f:AVX512 avx512_vbmi:AVX512_VBMI \
+              avx512_vnni:AVX512_VNNI avx512_bf16:AVX512_BF16; do
+    if [[ "$cpu_flags" == *" ${pair%%:*} "* ]]; then CMAKE_ARGS+=" -DGGML_${pair#*:}=ON"; fi
+  done
 fi
 export CMAKE_ARGS="${CMAKE_ARGS:-}"
 build_key=$(printf '%s' "$LLAMA_CPP_VERSION $CMAKE_ARGS $(uname -m)" | sha256sum | cut -c1-12)
@@ -26,8 +33,11 @@ pip=(.venv/bin/python -m pip --disable-pip-version-check)
 if ! ls "$wheel_dir"/llama_cpp_python-"$LLAMA_CPP_VERSION"-*.whl >/dev/null 2>&1; then
   echo "building llama-cpp-python $LLAMA_CPP_VERSION (a few minutes) with CMAKE_ARGS=$CMAKE_ARGS"
   mkdir -p "$wheel_dir"
-  "${pip[@]}" wheel --no-deps --no-binary llama-cpp-python "llama-cpp-python==$LLAMA_CPP_VERSION" -w "$wheel_dir"
+  # --no-cache-dir: pip would otherwise reuse a wheel it built earlier with other CMAKE_ARGS.
+  "${pip[@]}" wheel --no-cache-dir --no-deps --no-binary llama-cpp-python "llama-cpp-python==$LLAMA_CPP_VERSION" -w "$wheel_dir"
 fi
+# Forced: a venv may hold a wheel built for another CPU.
+"${pip[@]}" install -q --force-reinstall --no-deps --find-links "$wheel_dir" "llama-cpp-python==$LLAMA_CPP_VERSION"
 "${pip[@]}" install -q --find-links "$wheel_dir" "llama-cpp-python==$LLAMA_CPP_VERSION"
 
 # ROS 2 Jazzy from PyPI wheels (an apt ROS install provides these instead).

@@ -1,7 +1,7 @@
 import pytest
 
 from ro_slm_ros.mission import MissionRunner, Rejected
-from ro_slm_ros.preflight import SafetyLimits, check_plan, dry_run
+from ro_slm_ros.preflight import PlanRejected, SafetyLimits, check_plan, dry_run
 from ro_slm_ros.vehicles import VehicleState
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
@@ -20,18 +20,22 @@ def plan_of(source, start=BENCHMARK_START):
     ("x = aw.get_yaw()", SafetyLimits(), "does nothing"),
 ])
 def test_limits_reject_with_the_reason(source, limits, reason):
-    with pytest.raises(Exception, match=reason):
+    with pytest.raises(PlanRejected, match=reason):
         check_plan(plan_of(source), limits)
 
 
 def test_landing_is_allowed_below_the_altitude_band():
-    check_plan(plan_of("aw.land()"), SafetyLimits())
+    plan = plan_of("aw.land()")
+    check_plan(plan, SafetyLimits())
+    assert plan.actions == [[0, 0, 10, 0]]
+    with pytest.raises(PlanRejected, match="altitude 0.0 m"):
+        check_plan(plan_of("aw.fly_to([0, 0, 0])"), SafetyLimits())
 
 
 def test_plan_starts_from_the_real_vehicle_state():
     start = VehicleState((30.0, 0.0, -5.0), 90.0, True)
     plan = plan_of("p = aw.get_drone_position()\naw.fly_to([p[0], p[1] + 45, p[2]])", start)
-    with pytest.raises(Exception, match="geofence"):
+    with pytest.raises(PlanRejected, match="geofence"):
         check_plan(plan, SafetyLimits())
 
 
@@ -50,7 +54,20 @@ def test_deviation_from_the_plan_aborts():
     vehicle.model.position = [0.0, 3.0, -10.0]  # pushed by a gust between pre-flight and flight
     outcome = runner.execute(plan)
     assert outcome.state == "failed"
-    assert "from the plan" in outcome.detail
+    assert "is 3.00 m and 0.0 deg from the plan" in outcome.detail and "nothing was sent" in outcome.detail
+    assert vehicle.state().position == (0.0, 3.0, -10.0)
+
+
+def test_a_vehicle_that_ends_off_the_plan_fails_the_program():
+    class Drifting(SimulatedVehicle):
+        def fly_to(self, point):
+            super().fly_to([point[0], point[1] + 2, point[2]])
+
+    runner = MissionRunner(Drifting())
+    outcome = runner.execute(runner.preflight("aw.fly_to([5, 0, -10])\naw.set_yaw(90)"))
+    assert outcome.state == "failed"
+    assert "after skill call 1 (aw.fly_to) the vehicle is 2.00 m" in outcome.detail
+    assert outcome.actions == [[5, 2, 0, 0]]
 
 
 def test_plan_reports_duration_and_path_at_contract_speed():

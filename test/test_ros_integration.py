@@ -5,12 +5,12 @@ import math
 import pytest
 from std_msgs.msg import Empty, String
 
-from rosgraph import RosGraph
+from ro_slm_ros.composition import LocalGraph
 
 
 @pytest.fixture
 def graph(tmp_path):
-    ros = RosGraph({"audit_log": str(tmp_path / "audit.jsonl")})
+    ros = LocalGraph({"audit_log": str(tmp_path / "audit.jsonl")})
     yield ros
     ros.close()
 
@@ -75,7 +75,7 @@ def test_abort_stops_the_running_program_and_the_vehicle_holds(graph):
 
 
 def test_full_queue_rejects_explicitly_and_every_job_ends_once(tmp_path):
-    graph = RosGraph({"audit_log": "", "queue_size": 1})
+    graph = LocalGraph({"audit_log": "", "queue_size": 1})
     try:
         for _ in range(4):
             graph.programs.publish(String(data="aw.set_yaw(aw.get_yaw() + 30)"))
@@ -88,13 +88,13 @@ def test_full_queue_rejects_explicitly_and_every_job_ends_once(tmp_path):
         graph.close()
 
 
-def test_instruction_through_the_real_model_reaches_one_terminal_state(graph):
+def test_instruction_through_the_real_model_flies_the_instruction(graph):
     graph.instructions.publish(String(data=json.dumps({"id": "op-7", "text": "Fly 4 meters up in the world frame."})))
     finals = graph.wait_terminal(1, 90.0)
     assert [f["id"] for f in finals] == ["op-7"]
     states = graph.states_of("op-7")
-    assert states[:2] == ["received", "generating"]
-    assert states[-1] in ("done", "rejected", "failed")
+    assert states == ["received", "generating", "executing", "done"]
+    assert finals[0]["actions"] == [pytest.approx([0, 0, -4, 0], abs=0.05)]
     assert finals[0]["timings"]["completion_tokens"] > 0
 
 
@@ -127,3 +127,30 @@ def test_shipped_fine_tuned_model_flies_basic_tasks_end_to_end(graph):
         assert final["id"] == task_id and final["state"] == "done", final
         flown = as_if_facing_north(final["actions"], start_yaw)
         assert score_actions(flown, task.expected, STRICT).success, (task.instruction, start_yaw, flown)
+
+
+def test_a_burst_of_100_programs_gets_100_terminal_statuses(tmp_path):
+    graph = LocalGraph({"audit_log": str(tmp_path / "audit.jsonl")})
+    try:
+        for number in range(100):
+            graph.programs.publish(String(data=f"aw.set_yaw({number % 7 * 10 + 10})"))
+        finals = graph.wait_terminal(100, 60.0)
+        assert len(finals) == 100 and len({f["id"] for f in finals}) == 100
+        assert {f["state"] for f in finals} <= {"done", "rejected"}
+        assert len((tmp_path / "audit.jsonl").read_text().splitlines()) == 100
+    finally:
+        graph.close()
+
+
+def test_a_lone_surrogate_id_is_rejected_and_the_node_keeps_working(graph):
+    graph.instructions.publish(String(data=json.dumps({"id": "s\ud800", "text": "climb 2 m"})))
+    final = graph.wait_terminal(1, 10.0)[0]
+    assert final["state"] == "rejected" and "invalid id" in final["detail"]
+    graph.programs.publish(String(data="aw.set_yaw(30)"))
+    assert graph.wait_terminal(2, 10.0)[1]["state"] == "done"
+
+
+def test_the_vehicle_readiness_is_published(graph):
+    graph.spin_until(lambda: any(s["source"] == "vehicle" for s in graph.statuses), 7.0)
+    vehicle = [s for s in graph.statuses if s["source"] == "vehicle"]
+    assert vehicle and vehicle[-1]["state"] == "ready" and vehicle[-1]["id"] is None

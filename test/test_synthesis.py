@@ -1,6 +1,7 @@
 """roslm synth: execution-verified pairs, decontamination, plan-level splits, determinism, comments."""
 import io
 import json
+import math
 import random
 import tokenize
 
@@ -8,10 +9,10 @@ import pytest
 
 from ro_slm_ros.cli import main
 from ro_slm_ros.synthesis.decontamination import Decontaminator
-from ro_slm_ros.synthesis.programs import compile_program, strip_comments, verify
+from ro_slm_ros.synthesis.programs import TABLE_LOOP, compile_program, compile_table, strip_comments, verify
 from ro_slm_ros.synthesis.run import Admission, SynthConfig, benchmark_instructions, synthesize
-from ro_slm_ros.synthesis.tasks import (OPPOSITE, Move, Square, TakeOff, TaskSampler, SamplerConfig, Turn,
-                                        expected_transitions)
+from ro_slm_ros.synthesis.tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square,
+                                        TakeOff, TaskSampler, SamplerConfig, TaskSpec, Turn, expected_transitions)
 
 
 def read(path):
@@ -219,3 +220,164 @@ def test_stats_do_not_depend_on_the_hash_seed(tmp_path):
         subprocess.run([sys.executable, "-c", code], check=True, env={**os.environ, "PYTHONHASHSEED": hash_seed})
         outputs.append((out / "stats.json").read_text())
     assert outputs[0] == outputs[1]
+
+
+# compositional synthesis ------------------------------------------------------------------------------
+COMPOSITIONAL_FORMS = {"repetition", "repetition-times", "repetition-twice", "repetition-again", "return-direct",
+                       "return-point", "retrace", "reference", "clause-order", "diagonal-2-axis", "diagonal-3-axis",
+                       "slanted", "body", "world", "vertical", "turn", "heading", "square", "rectangle", "triangle",
+                       "polygon", "zig-zag", "heading-held", "heading-travel", "heading-tail", "heading-inward",
+                       "heading-outward", "heading-turn", "steps-1", "steps-8", "takeoff", "land"}
+# measured: ~0.2% with 400 plans (every form id is nearly unique); the ordering forms' commonest
+# ~10%, the commonest clause template ~2%; the bounds leave room for seeds
+MAX_TEMPLATE_SHARE = 0.02
+MAX_ORDERING_FORM_SHARE = 0.2
+MAX_CLAUSE_TEMPLATE_SHARE = 0.05
+
+
+def compositional_config(**overrides):
+    return SynthConfig(plans=400, compositional_share=1.0, sampler=SamplerConfig(distance_m=(2, 12)), **overrides)
+
+
+@pytest.fixture(scope="module", params=["blocks", "table"])
+def compositional(request, tmp_path_factory):
+    out = tmp_path_factory.mktemp(f"compositional-{request.param}")
+    stats = synthesize(compositional_config(program_style=request.param), out, seed=11)
+    return out, stats, request.param
+
+
+def test_each_compositional_form_appears_and_every_sample_verifies(compositional):
+    out, stats, style = compositional
+    rows = read(out / "train.jsonl") + read(out / "val.jsonl")
+    assert stats["verification"]["failed"] == 0 and len(rows) > 1000
+    seen = {}
+    for row in rows:
+        code = row["messages"][2]["content"]
+        assert verify(code, row["meta"]["plan"]).ok, (row["messages"][1]["content"], code)
+        for form in row["meta"]["forms"]:
+            seen[form] = seen.get(form, 0) + 1
+        if style == "table":
+            assert code.endswith(TABLE_LOOP) and code.count("\nsteps = [") == 1, code
+    missing = COMPOSITIONAL_FORMS - set(seen)
+    assert not missing, missing
+    assert all(seen[form] >= 3 for form in COMPOSITIONAL_FORMS), seen
+    assert stats["templates"]["forms"] == dict(sorted(seen.items()))
+
+
+def test_no_template_covers_more_than_a_small_share(compositional):
+    _, stats, _ = compositional
+    templates = stats["templates"]
+    assert templates["compositional_rows"] == templates["rows"]
+    assert 0 < templates["max_template_share"] <= MAX_TEMPLATE_SHARE
+    assert templates["max_skeleton_share"] <= MAX_TEMPLATE_SHARE
+    assert templates["max_ordering_form_share"] <= MAX_ORDERING_FORM_SHARE
+    assert templates["max_clause_template_share"] <= MAX_CLAUSE_TEMPLATE_SHARE
+
+
+def test_compositional_rows_record_their_form_and_legacy_rows_do_not(dataset):
+    out, stats = dataset
+    row = read(out / "train.jsonl")[0]
+    assert "form" not in row["meta"] and "forms" not in row["meta"]
+    assert 0 < stats["templates"]["max_template_share"] < 1 and stats["templates"]["compositional_rows"] == 0
+
+
+def test_table_style_verifies_on_the_classic_families_too(tmp_path):
+    stats = synthesize(SynthConfig(plans=120, program_style="table"), tmp_path, seed=2)
+    rows = read(tmp_path / "train.jsonl") + read(tmp_path / "val.jsonl")
+    assert stats["verification"]["failed"] == 0 and {"simple", "figure-8"} <= {r["meta"]["family"] for r in rows}
+    for row in rows:
+        code = row["messages"][2]["content"]
+        assert code.endswith(TABLE_LOOP) and verify(code, row["meta"]["plan"]).ok, code
+
+
+def test_unknown_program_style_is_an_error(tmp_path):
+    path = tmp_path / "synth.yaml"
+    path.write_text("program_style: prose\n")
+    with pytest.raises(ValueError, match="prose"):
+        SynthConfig.load(path)
+
+
+def test_compositional_yaml_loads():
+    from pathlib import Path
+    config = SynthConfig.load(Path(__file__).parent.parent / "config" / "synth_compositional.yaml")
+    assert config.compositional_share == 0.7 and config.program_style == "blocks"
+
+
+def both_styles(steps):
+    plan = expected_transitions(steps)
+    for code in (compile_program(steps), compile_table(steps)):
+        assert verify(code, plan).ok, code
+    return plan
+
+
+def test_diagonals_are_one_move_and_slants_go_along_the_slope():
+    assert both_styles((Offset("world", 6, 4, 0),)) == [[6, 4, 0, 0]]  # 6 m north and 4 m east at once
+    assert both_styles((Offset("world", 6, -4, 2),)) == [[6, -4, -2, 0]]
+    assert both_styles((Turn(to=90), Offset("body", 5, 3, -2))) == [[0, 0, 0, 90], [-3, 5, 2, 0]]
+    assert "aw.fly_to([x + 6, y + 4, z])" in compile_program((Offset("world", 6, 4, 0),))
+    # 10 m toward the west along a line 30 degrees below the horizontal
+    plan = both_styles((Move("world", "left", 10, vertical="down", angle=30),))
+    assert plan == [[0, round(-10 * math.cos(math.radians(30)), 6), 5, 0]]
+
+
+def test_shapes_loop_over_their_legs_with_each_heading_rule():
+    rectangle = Shape("rectangle", (10, 5, 10, 5), start=0.0, sense=1, heading="inward")
+    plan = both_styles((rectangle,))
+    assert plan == [[0, 0, 0, 90], [10, 0, 0, 0], [0, 0, 0, 90], [0, 5, 0, 0], [0, 0, 0, 90], [-10, 0, 0, 0],
+                    [0, 0, 0, 90], [0, -5, 0, 0]]
+    code = compile_program((rectangle,))
+    assert "legs = [(10, 0), (0, 5), (-10, 0), (0, -5)]" in code and code.count("aw.fly_to") == 1
+    outward = both_styles((Shape("rectangle", (10, 5, 10, 5), 0.0, 1, "outward"),))
+    assert outward[0] == [0, 0, 0, -90]
+    # a triangle started east, counterclockwise: legs on bearings 90, 330, 210
+    triangle = Shape("triangle", (6, 6, 6), start=90.0, sense=-1, heading="travel")
+    plan = both_styles((triangle,))
+    assert [t[3] for t in plan if t[3]] == [90, -120, -120]
+    assert "for bearing in [90, 330, 210]]" in compile_program((triangle,))
+    for rule in ("held", "travel", "tail", "inward", "outward"):
+        for kind, lengths in (("polygon", (4,) * 6), ("square", (5,) * 4), ("triangle", (7,) * 3)):
+            for sense in (1, -1):
+                both_styles((Turn(to=270), Shape(kind, lengths, 180.0, sense, rule)))
+        both_styles((Shape("zigzag", (5,) * 4, 0.0, 1, rule if rule in ("held", "travel", "tail") else "held",
+                           angle=45),))
+    held = both_styles((Turn(to=270), Shape("square", (5,) * 4, 0.0, 1, "held")))
+    assert held == [[0, 0, 0, -90], [5, 0, 0, 0], [0, 5, 0, 0], [-5, 0, 0, 0], [0, -5, 0, 0]]
+    # a body-frame hexagon: forward and 60 degrees left at each corner
+    body = both_styles((Shape("polygon", (4,) * 6, 0.0, -1, "turn", frame="body"),))
+    assert len(body) == 11 and body[1] == [0, 0, 0, -60]
+    # the legacy square and the compositional square compile to the same program
+    legacy = Square(("forward", "right", "backward", "left"), 5, heading="inside")
+    assert compile_program((legacy,)) == compile_program((Shape("square", (5,) * 4, 0.0, 1, "inward"),))
+
+
+def test_repetition_returns_retraces_and_references():
+    strafe = Move("body", "right", 5)
+    assert both_styles((Repeat((strafe,), 3),)) == [[0, 5, 0, 0]] * 3  # "strafe right 5 m, three times"
+    assert "for repeat in range(3):" in compile_program((Repeat((strafe,), 3),))
+    steps = (Move("world", "forward", 6), Turn(by=90), Move("body", "forward", 4), Return())
+    assert both_styles(steps)[-1] == [-6, -4, 0, 0]  # "come back": one move to the start
+    steps = (TakeOff(), Move("world", "forward", 6), Turn(by=90), Move("body", "forward", 4), Move("world", "up", 2),
+             Retrace((4, 3, 1)))
+    assert both_styles(steps)[-3:] == [[0, 0, 2, 0], [0, -4, 0, 0], [-6, 0, 0, 0]]  # newest first
+    steps = (Move("world", "forward", 6), Move("world", "right", 3), Move("world", "up", 2), Return(0))
+    assert both_styles(steps)[-1] == [0, -3, 2, 0]  # back to where it was after the first move
+    steps = (Move("body", "forward", 3), Turn(by=-90), Again(0), Land())
+    assert both_styles(steps)[2] == [0, -3, 0, 0]  # "repeat the first move", at the new heading
+
+
+def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_order():
+    from ro_slm_ros.synthesis.language import Composer
+    sampler = TaskSampler(SamplerConfig(composition_steps={8: 1.0}), random.Random(4))
+    specs = [sampler.compositional() for _ in range(30)]
+    assert all(len(spec.steps) == 8 and "steps-8" in spec.forms for spec in specs)
+    sampler = TaskSampler(SamplerConfig(composition_steps={1: 1.0}), random.Random(4))
+    assert all(len(sampler.compositional().steps) == 1 for _ in range(30))
+    spec = TaskSpec("compositional", "steps-3", (TakeOff(), Move("world", "forward", 7, compass_words=True), Land()))
+    composer = Composer(random.Random(0))
+    orders = {}
+    for _ in range(300):
+        text, form, tags = composer.instruction(spec)
+        orders[form.split("/")[1].split(".")[0]] = (text, tags)
+    assert {"first-last", "last-first", "before-that"} <= set(orders)
+    assert all(tags == ("clause-order",) for key, (_, tags) in orders.items()
+               if key in ("first-last", "last-first", "before-that", "after", "only-after"))

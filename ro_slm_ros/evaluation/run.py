@@ -8,7 +8,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from .plots import plot_flight
-from .scoring import RULES, fly, score_flight
+from .scoring import RULES, STRICT, fly, score_flight
 from .sources import CodeSource
 from .suites import LEVELS, load_suite
 
@@ -35,6 +35,15 @@ def evaluate(suite_names: list[str], source: CodeSource, runs: int, out: Path, p
                 per_run.append(rows)
             results["suites"][name] = _summarise(per_run)
     results["latency"] = _latency(latencies)
+    corrected = [row for _, summary in results["suites"].items() for row in summary["tasks"] if "correction" in row]
+    if corrected:
+        results["self_correction"] = {
+            "tasks": len(corrected),
+            "resampled": sum(row["correction"]["candidates"] > 1 for row in corrected),
+            "rejected": sum(row["correction"]["rejected"] for row in corrected),
+            "single_pass_strict_successes": sum(row["correction"]["first_strict_success"] for row in corrected),
+            "strict_successes": sum(row["strict"]["success"] for row in corrected),
+        }
     (out / "results.json").write_text(json.dumps(results, indent=2))
     (out / "report.md").write_text(render_report(results))
     return results
@@ -56,6 +65,11 @@ def _evaluate_task(task, source, run, out, plot, latencies) -> dict:
         row[rule.name] = {"success": score.success, "completeness": round(score.completeness, 4)}
     if not row["strict"]["success"] and flight.error is None:
         row["reason"] = f"flew {[[round(v, 2) for v in a] for a in flight.call_actions]}"
+    details = getattr(source, "last_details", None)
+    if details is not None:
+        first = fly(details.pop("first_code"))
+        details["first_strict_success"] = any(score_flight(first, [e], STRICT).success for e in accepted)
+        row["correction"] = details
     if plot and not row["strict"]["success"]:
         row["plot"] = str(plot_flight(flight, task, out / "plots" / f"{task.id}.png").relative_to(out))
     return row
@@ -121,6 +135,13 @@ def render_report(results: dict) -> str:
             for level, row in summary["by_level"].items():
                 lines.append(f"| {level} | {row['n']} | {_pct(row['reference']['sr'])} / {_pct(row['reference']['completeness'])} | "
                              f"{_pct(row['strict']['sr'])} / {_pct(row['strict']['completeness'])} |")
+    corrected = results.get("self_correction")
+    if corrected:
+        lines += ["", "## Self-correction", "",
+                  f"- tasks: {corrected['tasks']}; resampled: {corrected['resampled']}; rejected with findings: "
+                  f"{corrected['rejected']}",
+                  f"- strict successes: {corrected['strict_successes']} (single pass: "
+                  f"{corrected['single_pass_strict_successes']})"]
     latency = results.get("latency")
     if latency:
         lines += ["", "## Latency (medians)", "",

@@ -19,7 +19,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..contract import transition, wrap_delta
-from ..executor import ExecutionLimits, Interpreter, ProgramError, ProgramRejected, SkillError, parse_program
+from ..errors import SkillError
+from ..executor import ExecutionLimits, Interpreter, ProgramError, ProgramRejected, parse_program
 from ..preflight import SkillRecorder
 from ..vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 

@@ -11,8 +11,11 @@ import urllib.request
 from dataclasses import dataclass
 from typing import Protocol
 
+from ..correction import CorrectionSettings, choose
 from ..executor import strip_code_fences
+from ..mission import MissionRunner
 from ..model import Generation, LlamaCppModel
+from ..vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 from ..prompt import chat_messages
 from .scoring import fly
 from .suites import Task
@@ -51,6 +54,32 @@ class GgufSource:
         return {"kind": "gguf", "model": self.model.model_path.name,
                 "lora": self.model.lora_path.name if self.model.lora_path else None,
                 "prompt_style": self.model.prompt_style, "temperature": self.model.temperature}
+
+
+class SelfCorrectingSource:
+    """A GGUF model with the node's self-correction (``correction.choose``), pre-flight from the
+    suites' start pose. ``last_details`` describes the candidates of the latest task."""
+    name = "gguf"
+
+    def __init__(self, model: LlamaCppModel, settings: CorrectionSettings):
+        self.model = model
+        self.settings = settings
+        self._runner = MissionRunner(SimulatedVehicle(BENCHMARK_START))
+        self.last_details: dict | None = None
+
+    def generate(self, task: Task, run: int) -> Generation:
+        started = time.monotonic()
+        choice = choose(task.instruction, self.model, self._runner.preflight, self.settings)
+        first = choice.candidates[0].generation
+        self.last_details = {**choice.to_dict(), "rejected": choice.chosen is None, "first_code": first.code,
+                             "candidate_codes": [c.generation.code for c in choice.candidates],
+                             "candidate_clean": [c.clean for c in choice.candidates]}
+        text = choice.chosen.generation.text if choice.chosen is not None else ""
+        return Generation(text, first.prompt_tokens, sum(c.generation.completion_tokens for c in choice.candidates),
+                          first.prefill_s, time.monotonic() - started)
+
+    def describe(self) -> dict:
+        return {**GgufSource(self.model).describe(), "self_correction": vars(self.settings)}
 
 
 class ChatEndpointError(Exception):

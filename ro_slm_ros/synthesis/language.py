@@ -10,7 +10,8 @@ from __future__ import annotations
 import random
 from dataclasses import replace
 
-from .tasks import COMPASS, Land, Move, Square, Step, TakeOff, TaskSpec, Turn
+from .tasks import (COMPASS, POLYGON_NAMES, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step,
+                    TakeOff, TaskSpec, Turn)
 
 NUMBER_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
                 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 30: "thirty", 45: "forty-five",
@@ -505,3 +506,495 @@ class Realiser:
         if tone == 2:
             return f"Please help with {site}. {body}".strip()
         return f"{body} This is for {site}, {self.pick(('so be careful', 'so fly carefully', 'keep it tidy'))}."
+
+
+# compositional wording -----------------------------------------------------------------------------
+# Instructions for compositional specs are built from independent parts: one clause per step (each
+# from a family of clause templates, with its own synonyms, units and number words), a repetition
+# count, references to earlier steps, and an ordering form that joins the clauses, possibly in an
+# order other than the flight order ("..., but first ...", "as your last move, ..."). Every part
+# records a template id; the instruction's form id is the ordering form plus its clauses' ids.
+ORDINALS = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth")
+COMPASS_POINTS = {0.0: "north", 45.0: "north-east", 90.0: "east", 135.0: "south-east", 180.0: "south",
+                  225.0: "south-west", 270.0: "west", 315.0: "north-west"}
+CARDINAL = {0.0: "north", 90.0: "east", 180.0: "south", 270.0: "west"}
+WORLD_AXIS = {"forward": ("+x", "positive x"), "backward": ("-x", "negative x"),
+              "right": ("+y", "positive y"), "left": ("-y", "negative y")}
+MORE_GERUNDS = {"strafe": "strafing", "sidestep": "sidestepping", "advance": "advancing", "back": "backing",
+                "cover": "covering", "come": "coming", "return": "returning", "retrace": "retracing",
+                "repeat": "repeating", "trace": "tracing", "dive": "diving", "pivot": "pivoting",
+                "swing": "swinging", "nudge": "nudging", "get": "getting", "bring": "bringing",
+                "increase": "increasing", "reduce": "reducing", "zig-zag": "zig-zagging", "undo": "undoing",
+                "head": "heading", "fly": "flying", "climb": "climbing", "go": "going", "pull": "pulling",
+                "change": "changing", "reverse": "reversing", "double": "doubling", "run": "running"}
+SHAPE_HOLD = ("without turning", "keeping the current heading", "holding the heading it has",
+              "with the nose kept where it points now", "without yawing at all", "never changing heading")
+SHAPE_RULES = {
+    "travel": ("facing the direction of travel", "nose first on every leg", "always facing where it is going",
+               "turning to face along each leg", "pointing the nose along each side"),
+    "tail": ("tail first", "flying each leg backwards, tail leading", "facing away from the direction of travel",
+             "with its back to the direction of motion", "facing opposite to the way it moves on each leg"),
+    "inward": ("facing the inside", "keeping the nose toward the middle of the shape", "facing inward on every side",
+               "with the camera looking into the shape", "facing the centre side of each leg"),
+    "outward": ("facing outward", "keeping the nose pointed away from the middle", "facing out on every side",
+                "with the camera looking out from the shape", "facing away from the inside on each leg"),
+}
+WRAPPERS = (("", "", "plain"), ("please ", "", "please"), ("", ", please", "please-end"),
+            ("I need the drone to ", "", "need"), ("can you ", "?", "can-you"), ("okay, ", "", "okay"),
+            ("go ahead and ", "", "go-ahead"), ("I'd like you to ", "", "like"), ("drone: ", "", "prefix"),
+            ("next task: ", "", "task"), ("here is the plan: ", "", "plan"), ("", "", "plain2"))
+
+
+class Composer(Realiser):
+    """Wording of compositional specs. ``instruction`` and ``scenario`` return (text, form id, tags)."""
+
+    # small helpers ----------------------------------------------------------------------------
+    def _t(self, options: list[tuple[str, str]]) -> tuple[str, str]:
+        """A (template id, text) pick: ``options`` holds (id, text) pairs."""
+        tid, text = self.pick(options)
+        return text, tid
+
+    def _compass(self, bearing: float) -> str:
+        return COMPASS_POINTS[wrap(bearing)]
+
+    def _dir(self, direction: str, frame: str, compass: bool) -> str:
+        word = self.direction(direction, frame, compass)
+        return word
+
+    def times_word(self, n: int) -> str:
+        return {2: self.pick(("twice", "two times", "2 times")), 3: self.pick(("three times", "3 times", "thrice")),
+                4: self.pick(("four times", "4 times"))}.get(n, f"{n} times")
+
+    def _gerund(self, clause: str) -> str | None:
+        first, _, rest = clause.partition(" ")
+        word = MORE_GERUNDS.get(first) or GERUNDS.get(first)
+        return f"{word} {rest}".strip() if word else None
+
+    # clauses per step -------------------------------------------------------------------------
+    def c_move(self, move: Move) -> tuple[str, str]:
+        if move.angle is not None:
+            return self.c_slant(move)
+        d = self.length(move.distance)
+        if move.direction in ("up", "down"):
+            up = move.direction == "up"
+            return self._t([(f"v{i}", t) for i, t in enumerate((
+                f"climb {d}" if up else f"descend {d}", f"go {'up' if up else 'down'} {d}",
+                f"{'ascend' if up else 'drop'} {d}", f"{'rise' if up else 'sink'} by {d}",
+                f"{'gain' if up else 'lose'} {d} of altitude" if up else f"lose {d} of height",
+                f"{'increase' if up else 'reduce'} the altitude by {d}", f"{d} {'up' if up else 'down'}",
+                f"fly {'up' if up else 'down'} {d}", f"move {'upward' if up else 'downward'} {d}",
+                f"{'climb' if up else 'descend'} another {d}", f"bring the drone {'up' if up else 'down'} {d}"))])
+        if move.frame == "world":
+            if move.compass_words:
+                w = self.pick(COMPASS_WORDS[COMPASS[move.direction]])
+                bare = COMPASS[move.direction]
+                return self._t([(f"w{i}", t) for i, t in enumerate((
+                    f"fly {d} {w}", f"go {w} {d}" if not w.startswith("to the") else f"go {d} {w}",
+                    f"head {bare} for {d}", f"{d} {bare}", f"move {d} {w}", f"travel {d} due {bare}",
+                    f"fly {bare} {d}", f"cover {d} heading {bare}", f"shift {d} {w}",
+                    f"make a {self.length_adjective(move.distance)} move {w}"))])
+            axis, words = WORLD_AXIS[move.direction]
+            frame = self.frame("world")
+            return self._t([(f"wa{i}", t) for i, t in enumerate((
+                f"fly {d} {self.pick(AXIS_WORDS[move.direction])} {frame}",
+                f"{frame}, move {d} {self.pick(AXIS_WORDS[move.direction])}",
+                f"move {d} along {axis} in the world frame", f"go {d} in the {words} direction of the world frame",
+                f"translate {d} along the world {words} axis"))])
+        w = self.pick(AXIS_WORDS[move.direction])
+        options = [f"fly {w} {d}", f"fly {d} {w}", f"move {w} {d}", f"go {w} for {d}", f"{d} {w}",
+                   f"travel {d} {w}", f"cover {d} {w}", f"head {w} {d}"]
+        if move.direction in ("left", "right"):
+            options += [f"strafe {move.direction} {d}", f"slide {d} to the {move.direction}",
+                        f"sidestep {d} {move.direction}", f"move {d} to the drone's {move.direction}"]
+        elif move.direction == "forward":
+            options += [f"advance {d}", f"fly {d} straight ahead", f"push forward {d}"]
+        else:
+            options += [f"back up {d}", f"reverse {d}", f"fly {d} backwards without turning"]
+        text, tid = self._t(list(enumerate(options)))
+        tid = f"b{tid}"
+        if self.chance(0.3):
+            text, tid = self.framed(text, self.frame("body")), tid + "f"
+        return text, tid
+
+    def c_slant(self, move: Move) -> tuple[str, str]:
+        d = self.length(move.distance)
+        angle = self.degrees(move.angle)
+        up = move.vertical == "up"
+        where = COMPASS[move.direction] if move.frame == "world" else self.pick(AXIS_WORDS[move.direction])
+        toward = f"toward the {where}" if move.frame == "world" else where
+        above = "above" if up else "below"
+        climbing = self.pick(("climbing", "rising")) if up else self.pick(("descending", "sinking"))
+        options = [
+            f"fly {d} {toward} along a line {angle} {above} the horizontal",
+            f"{'climb' if up else 'descend'} {toward} at {angle} for {d}",
+            f"cover {d} {toward}, {climbing} at {angle} {above} the horizontal",
+            f"head {where} on a path tilted {angle} {'up' if up else 'down'} from level, for {d}",
+            f"fly a {self.length_adjective(move.distance)} slanted leg {toward}, {angle} {above} horizontal",
+            f"go {where} for {d} on a {int(move.angle)}-degree {'climb' if up else 'descent'}",
+            f"{'climb' if up else 'dive'} at an angle of {angle} {toward}, covering {d} along the slope",
+            f"move {d} {toward} at {angle} {'upward' if up else 'downward'} from the horizontal",
+        ]
+        text, tid = self._t(list(enumerate(options)))
+        tid = f"s{tid}"
+        if move.frame == "body" and self.chance(0.35):
+            text, tid = self.framed(text, self.frame("body")), tid + "f"
+        return text, tid
+
+    def c_offset(self, offset: Offset) -> tuple[str, str]:
+        world = offset.frame == "world"
+        parts = []
+        for value, (plus, minus) in zip((offset.forward, offset.right),
+                                        (("north", "south"), ("east", "west")) if world else
+                                        (("forward", "back"), ("right", "left"))):
+            if value:
+                parts.append(f"{self.length(abs(value))} {plus if value > 0 else minus}")
+        if offset.up:
+            parts.append(f"{self.length(abs(offset.up))} {'up' if offset.up > 0 else 'down'}")
+        listed = parts[0] if len(parts) == 1 else (", ".join(parts[:-1]) + f" and {parts[-1]}")
+        together = self.pick(("at the same time", "simultaneously", "all at once", "in a single straight move",
+                              "in one straight line", "as one diagonal move", "in one go"))
+        options = [f"fly {listed} {together}", f"move {listed} {together}", f"{together}, fly {listed}",
+                   f"fly straight to the point {listed} of where you are", f"go diagonally {listed}",
+                   f"make one straight move of {listed}", f"fly diagonally: {listed}, {together}"]
+        if offset.up and len(parts) == 2:
+            horizontal = parts[0]
+            rise = self.length(abs(offset.up))
+            verb = "climbing" if offset.up > 0 else "descending"
+            options += [f"fly {horizontal} while {verb} {rise}, in one straight line",
+                        f"{'climb' if offset.up > 0 else 'descend'} {rise} as you fly {horizontal}, {together}"]
+        text, tid = self._t(list(enumerate(options)))
+        tid = f"o{offset.axes}.{tid}"
+        if not world and self.chance(0.4):
+            text, tid = self.framed(text, self.frame("body")), tid + "f"
+        elif world and self.chance(0.25):
+            text, tid = self.framed(text, self.frame("world")), tid + "f"
+        return text, tid
+
+    def c_turn(self, turn: Turn) -> tuple[str, str]:
+        if turn.to is not None:
+            if turn.as_heading_number:
+                deg = f"{turn.to:g}"
+                return self._t([(f"hn{i}", t) for i, t in enumerate((
+                    f"turn to heading {deg}", f"set the heading to {deg} degrees", f"yaw to {deg}°",
+                    f"rotate to a heading of {deg} degrees"))])
+            name = COMPASS_POINTS[turn.to]
+            return self._t([(f"h{i}", t) for i, t in enumerate((
+                f"face {name}", f"turn to face {name}", f"point the nose {name}", f"yaw until you face {name}",
+                f"rotate to face due {name}", f"set the heading to {name}", f"turn toward the {name}",
+                f"orient the drone {name}", f"swing round to face {name}"))])
+        amount = abs(turn.by)
+        right = turn.by > 0
+        side = "right" if right else "left"
+        spin = self.pick(("clockwise",)) if right else self.pick(("counterclockwise", "anticlockwise", "counter-clockwise"))
+        deg = self.degrees(amount)
+        options = [f"turn {side} {deg}", f"turn {deg} to the {side}", f"rotate {deg} {spin}",
+                   f"yaw {spin} by {deg}", f"turn {spin} {deg}", f"pivot {side} by {deg}",
+                   f"swing the nose {deg} to the {side}", f"rotate {side} {deg}"]
+        if amount == 90:
+            options += [f"make a quarter turn to the {side}", f"turn 90 {side}"]
+        if amount == 180:
+            options += ["turn around", "do a half turn", "spin round to face the other way"]
+        text, tid = self._t(list(enumerate(options)))
+        return text, f"t{tid}"
+
+    def c_shape(self, shape: Shape, previous: Step | None) -> tuple[str, str]:
+        turn_word = "right" if shape.sense > 0 else "left"
+        wise = "clockwise" if shape.sense > 0 else self.pick(("counterclockwise", "anticlockwise"))
+        if shape.frame == "body":
+            ext = self.degrees(shape.exterior)
+            if shape.kind == "rectangle":
+                w, h = shape.lengths[:2]
+                name = f"a {self.number(w)} by {self.length(h)} rectangle"
+                legs = f"{self.length(w)} forward, then {self.length(h)}, then {self.length(w)}, then {self.length(h)}"
+            else:
+                name = self._shape_name(shape)
+                legs = f"{self.length(shape.lengths[0])} forward each side"
+            options = [f"fly {name} in the body frame, turning {turn_word} {ext} at each corner",
+                       f"fly {name} by flying forward and turning {turn_word} at every corner",
+                       f"trace {name}: {legs}, turning {turn_word} {ext} at each corner",
+                       f"relative to the drone, fly {name}, yawing {turn_word} at the corners"]
+            text, tid = self._t(list(enumerate(options)))
+            return text, f"{shape.kind}.b{tid}"
+        rule, rid = self._shape_rule(shape, previous)
+        if shape.kind == "zigzag":
+            axis = self._compass(shape.start)
+            side = self._compass(shape.start + 90 * shape.sense)
+            n, leg, angle = self.number(shape.count), self.length(shape.lengths[0]), self.degrees(shape.angle)
+            options = [f"fly a zig-zag toward the {axis} in {n} legs of {leg}, each {angle} off the {axis} line, the first one to the {side}",
+                       f"zig-zag {axis}: {n} legs, {leg} each, alternating {angle} either side of {axis}, starting to the {side}",
+                       f"fly {n} zig-zag legs of {leg} along a {axis} line, swinging {angle} each way, first toward the {side}",
+                       f"do a {n}-leg zig-zag heading {axis}, legs of {leg} at {angle} to the line, beginning on the {side} side"]
+        elif shape.kind in ("rectangle", "square") and self.chance(0.35):
+            dirs = [CARDINAL[wrap(b)] for b in shape.bearings()]
+            legs = ", ".join(f"{self.length(l)} {w}" for l, w in zip(shape.lengths, dirs))
+            options = [f"fly a {shape.kind}: {legs}", f"fly a {shape.kind} by going {legs}",
+                       f"trace a {shape.kind} ({legs})"]
+        else:
+            name = self._shape_name(shape)
+            first = self._compass(shape.bearings()[0])
+            options = [f"fly {name}, starting {first} and turning {turn_word} at each corner",
+                       f"fly {name} {wise}, the first side heading {first}",
+                       f"trace {name} {wise} starting with a leg to the {first}",
+                       f"fly {name}: first side {first}, then turn {turn_word}"]
+            if wrap(shape.bearings()[1]) in COMPASS_POINTS:
+                second = self._compass(shape.bearings()[1])
+                options.append(f"fly {name} whose first leg goes {first} and second goes {second}")
+        text, tid = self._t(list(enumerate(options)))
+        tid = f"{shape.kind}.{tid}"
+        if rule:
+            style = self.rng.randrange(2)  # after the shape, never before it (it would read as the previous step's)
+            text = f"{text}, {rule}" if style == 0 else f"{text} ({rule})"
+            tid += f".r{rid}.{style}"
+        return text, tid
+
+    def _shape_name(self, shape: Shape) -> str:
+        if shape.kind == "rectangle":
+            w, h = shape.lengths[:2]
+            return self.pick((f"a {self.number(w)} by {self.length(h)} rectangle", f"a {w} m x {h} m rectangle",
+                              f"a rectangle {self.length(w)} long and {self.length(h)} wide",
+                              f"a {w}×{h} m rectangle with the {self.length_adjective(w)} sides first"))
+        side = shape.lengths[0]
+        if shape.kind == "polygon":
+            noun = self.pick((f"regular {POLYGON_NAMES[shape.count]}", POLYGON_NAMES[shape.count],
+                              f"{self.number(shape.count)}-sided regular polygon"))
+        else:
+            noun = {"square": "square", "triangle": self.pick(("triangle", "equilateral triangle"))}[shape.kind]
+        article = "an" if noun[0] in "aeiou" else "a"
+        return self.pick((f"{article} {noun} with {self.length_adjective(side)} sides",
+                          f"{article} {self.length_adjective(side)} {noun}",
+                          f"{article} {noun} of {self.length(side)} per side"))
+
+    def _shape_rule(self, shape: Shape, previous: Step | None) -> tuple[str, str]:
+        if shape.heading == "held":
+            if isinstance(previous, Turn) and previous.to is not None and self.chance(0.5):
+                name = COMPASS_POINTS[previous.to]
+                return self.pick((f"still facing {name}", f"keeping the nose on {name} the whole time",
+                                  f"holding the {name} heading")), "held-named"
+            if self.chance(0.3):
+                return "", "held-unsaid"
+            return self.pick(SHAPE_HOLD), "held"
+        return self.pick(SHAPE_RULES[shape.heading]), shape.heading
+
+    def c_repeat(self, repeat: Repeat, previous: Step | None) -> tuple[str, str]:
+        inner = [self.clause_of(s, None) for s in repeat.body]
+        body = inner[0][0] if len(inner) == 1 else f"{inner[0][0]} and then {inner[1][0]}"
+        ids = "+".join(tid for _, tid in inner)
+        n = repeat.times
+        if repeat.wording == "again":
+            more = n - 1
+            options = [f"{body}, then do it again", f"{body}, and then again", f"{body}, then once more",
+                       f"{body}; repeat that once"] if more == 1 else \
+                [f"{body}, then do it again {self.times_word(more)}", f"{body} and repeat that {self.number(more)} more times",
+                 f"{body}, then again and again" if more == 2 else f"{body}, then {self.number(more)} more times"]
+        elif repeat.wording == "twice":
+            options = [f"{body} twice", f"twice, {body}", f"{body}, two times over", f"do this twice: {body}"]
+        else:
+            t = self.times_word(n)
+            options = [f"{body}, {t}", f"{body} {t}", f"repeat {t}: {body}", f"{t} in a row, {body}",
+                       f"do the following {t}: {body}", f"{body}, and do that {t} in total"]
+            if len(inner) == 2:
+                options.append(f"{body}; repeat the pair {t}")
+        text, tid = self._t(list(enumerate(options)))
+        return text, f"rep.{repeat.wording}.{tid}({ids})"
+
+    def _step_ref(self, index: int, steps: tuple[Step, ...]) -> tuple[str, str]:
+        """A reference to the task's step ``index``: "the second move", "the first turn", "step 3"."""
+        step = steps[index]
+        if isinstance(step, Turn):
+            order = [i for i, s in enumerate(steps) if isinstance(s, Turn)].index(index)
+            return f"the {ORDINALS[order]} turn", "turn"
+        if isinstance(step, (Move, Offset)) and self.chance(0.6):
+            order = [i for i, s in enumerate(steps) if isinstance(s, (Move, Offset))].index(index)
+            return f"the {ORDINALS[order]} move", "move"
+        if isinstance(step, Shape) and [s.kind for s in steps if isinstance(s, Shape)].count(step.kind) == 1 \
+                and self.chance(0.6):
+            return f"the {'zig-zag' if step.kind == 'zigzag' else POLYGON_NAMES.get(step.count) if step.kind == 'polygon' else step.kind}", "shape"
+        return (f"step {self.number(index + 1)}" if self.chance(0.5) else f"the {ORDINALS[index]} step"), "step"
+
+    def c_again(self, again: Again, steps: tuple[Step, ...]) -> tuple[str, str]:
+        ref, rid = self._step_ref(again.index, steps)
+        options = [f"repeat {ref}", f"do {ref} again", f"fly {ref} once more", f"then {ref} again",
+                   f"repeat {ref} exactly"]
+        text, tid = self._t(list(enumerate(options)))
+        return text, f"again.{rid}.{tid}"
+
+    def c_return(self, ret: Return, steps: tuple[Step, ...], index: int) -> tuple[str, str]:
+        if ret.target is None:
+            options = ["come back", "return to where you started", "fly back to the start point",
+                       "go straight back to the starting position", "return to your starting point",
+                       "head straight back to where you began", "come back to the start in one straight line",
+                       "fly directly back to the point you started from"]
+            text, tid = self._t(list(enumerate(options)))
+            return text, f"ret.{tid}"
+        ref, rid = self._step_ref(ret.target, steps)
+        gerund = None
+        if isinstance(steps[ret.target], (Move, Offset)):
+            gerund = self._gerund(self.clause_of(steps[ret.target], None)[0])
+        options = [f"go back to where you were after {ref}", f"return to the point reached after {ref}",
+                   f"fly straight back to the end of {ref}"]
+        if gerund:
+            options.append(f"return to where you were after {gerund}")
+        text, tid = self._t(list(enumerate(options)))
+        return text, f"retpt.{rid}.{tid}"
+
+    def c_retrace(self, retrace: Retrace) -> tuple[str, str]:
+        if retrace.everything:
+            options = ["retrace your path", "go back the way you came", "come back the way you came",
+                       "retrace your steps back to the start", "fly the same route back to the start, in reverse",
+                       "return along the path you flew, last move first"]
+        else:
+            n = len(retrace.moves)
+            what = "move" if n == 1 else f"{self.number(n)} moves"
+            options = [f"retrace the last {what}", f"undo the last {what}, newest first",
+                       f"fly the last {what} in reverse", f"go back the way you came over the last {what}"]
+        text, tid = self._t(list(enumerate(options)))
+        return text, f"retr.{int(retrace.everything)}.{tid}"
+
+    def clause_of(self, step: Step, ctx: tuple[tuple[Step, ...], int] | None) -> tuple[str, str]:
+        steps, index = ctx if ctx else ((), 0)
+        previous = steps[index - 1] if ctx and index else None
+        if isinstance(step, TakeOff):
+            return self._t([("to0", "take off"), ("to1", "lift off"), ("to2", "get airborne"), ("to3", "launch")])
+        if isinstance(step, Land):
+            return self._t([("l0", "land"), ("l1", "touch down"), ("l2", "land the drone"), ("l3", "set down"),
+                            ("l4", "bring it down and land")])
+        if isinstance(step, Turn):
+            return self.c_turn(step)
+        if isinstance(step, Move):
+            return self.c_move(step)
+        if isinstance(step, Offset):
+            return self.c_offset(step)
+        if isinstance(step, Shape):
+            return self.c_shape(step, previous)
+        if isinstance(step, Repeat):
+            return self.c_repeat(step, previous)
+        if isinstance(step, Again):
+            return self.c_again(step, steps)
+        if isinstance(step, Return):
+            return self.c_return(step, steps, index)
+        if isinstance(step, Retrace):
+            return self.c_retrace(step)
+        raise TypeError(step)
+
+    # joining -----------------------------------------------------------------------------------
+    def _chain(self, clauses: list[str], numbered: bool = True) -> tuple[str, str]:
+        """Clauses in flight order, as one text (no final full stop). Joins by bare commas or "and"
+        only where no clause holds a comma or an "and" of its own."""
+        n = len(clauses)
+        plain = not any("," in c or " and " in c or ":" in c for c in clauses)
+        if n == 1:
+            return clauses[0], "one"
+        if n == 2:
+            a, b = clauses
+            return self._t([("2a", f"{a}, then {b}"), ("2b", f"{a} and then {b}"), ("2c", f"{a}. Then {b}"),
+                            ("2d", f"{a}. After that, {b}"), ("2e", f"first {a}, then {b}"), ("2f", f"{a}, and next {b}"),
+                            ("2g", f"{a}; then {b}"), ("2h", f"{a}, followed by: {b}")]
+                           + ([("2i", f"{a} and {b}")] if plain else []))
+        styles = [0, 1, 3, 7] + ([4, 5] if numbered else []) + ([2, 6] if plain else [])
+        style = self.pick(styles)
+        if style == 0:
+            middle = [f"{self.pick(('then', 'next,', 'after that,', 'then'))} {c}" for c in clauses[1:-1]]
+            text = ". ".join([f"first, {clauses[0]}"] + middle + [f"finally, {clauses[-1]}"])
+        elif style == 1:
+            text = ", then ".join(clauses[:-1]) + f", and finally {clauses[-1]}"
+        elif style == 2:
+            text = ", ".join(clauses[:-1]) + f", and then {clauses[-1]}"
+        elif style == 3:
+            text = "; ".join(clauses[:-1]) + f"; then {clauses[-1]}"
+        elif style == 4:
+            text = " ".join(f"{i + 1}) {c}" for i, c in enumerate(clauses))
+        elif style == 5:
+            text = ". ".join(f"step {i + 1}: {c}" for i, c in enumerate(clauses))
+        elif style == 6:
+            text = ", ".join(clauses[:-1]) + f" and {clauses[-1]}"
+        else:
+            text = ". ".join(capitalise(c) for c in clauses[:-1]) + f". Finally, {clauses[-1]}"
+        return text, f"n{style}"
+
+    def _ordered(self, clauses: list[str], reorder_ok: bool) -> tuple[str, str, bool]:
+        """Text, ordering form id, and whether the text order differs from the flight order."""
+        n = len(clauses)
+        if reorder_ok and n >= 2 and self.chance(0.3):
+            style = self.rng.randrange(5)
+            if style == 0:  # the first step said last
+                rest, rid = self._chain(clauses[1:], numbered=False)
+                lead = self.pick(("But first", "Before any of that", "Before all that", "Before you start"))
+                return f"{rest}. {lead}, {clauses[0]}", f"first-last.{rid}", True
+            if style == 1:  # the last step said first
+                rest, rid = self._chain(clauses[:-1], numbered=False)
+                lead = self.pick(("As your last move", "As the final step", "At the very end", "Last of all"))
+                tail = self.pick(("Before that", "Up to then", "Before doing so"))
+                return f"{lead}, {clauses[-1]}. {tail}: {rest}", f"last-first.{rid}", True
+            pairs = [i for i in range(n - 1) if not any(ch in clauses[i] + clauses[i + 1] for ch in ",:")]
+            if not pairs:
+                rest, rid = self._chain(clauses[1:], numbered=False)
+                return f"{rest}. But first, {clauses[0]}", f"first-last.{rid}", True
+            i = self.pick(pairs)
+            a, b = clauses[i], clauses[i + 1]
+            gerund_a = self._gerund(a)
+            if style == 2 or not gerund_a:  # "B. Before that, A."
+                pair = f"{b}. {self.pick(('Before that', 'Just before that', 'Prior to that'))}, {a}"
+                form = "before-that"
+            elif style == 3:
+                pair = f"{b} after {gerund_a}"
+                form = "after"
+            else:
+                pair = f"{b}, but only after {gerund_a}"
+                form = "only-after"
+            head = clauses[:i]
+            tail = clauses[i + 2:]
+            text = pair
+            if head:
+                text = "; then ".join(head) + f". Then {text}"
+            if tail:
+                text = text + f". {self.pick(('After that', 'Then', 'Next', 'Once done'))}, " + "; then ".join(tail)
+            return text, f"{form}.{int(bool(head))}{int(bool(tail))}", True
+        if n >= 2 and self.chance(0.12):
+            gerund_b = self._gerund(clauses[1])
+            if gerund_b and n == 2 and "," not in clauses[1]:
+                return f"{clauses[0]} before {gerund_b}", "before-ing", False
+            if (gerund_b := self._gerund(clauses[0])) and "," not in clauses[0]:
+                rest, rid = self._chain(clauses[1:], numbered=False)
+                return f"after {gerund_b}, {rest}", f"after-ing.{rid}", False
+        text, rid = self._chain(clauses)
+        return text, rid, False
+
+    def compose(self, spec: TaskSpec) -> tuple[str, str, tuple[str, ...]]:
+        clauses, ids = [], []
+        for index, step in enumerate(spec.steps):
+            text, tid = self.clause_of(step, (spec.steps, index))
+            clauses.append(text)
+            ids.append(tid)
+        refers = any(isinstance(s, (Return, Retrace, Again)) or (isinstance(s, Repeat) and s.wording == "again")
+                     for s in spec.steps)
+        text, order, reordered = self._ordered(clauses, not refers)
+        lead, end, wid = self.pick(WRAPPERS)
+        if (lead or end) and ("." in text or text[:1].isdigit() or text.startswith("step ")):
+            lead, end, wid = "", "", "plain"
+        text = capitalise(lead + text) + (end if end else ".")
+        text = text.replace("..", ".").replace(". ?", "?")
+        text = ". ".join(capitalise(part) for part in text.split(". "))
+        tags = ("clause-order",) if reordered else ()
+        return text, f"{wid}/{order}/" + "+".join(ids), tags
+
+    def instruction(self, spec: TaskSpec) -> tuple[str, str, tuple[str, ...]]:
+        return self.compose(spec)
+
+    def scenario(self, spec: TaskSpec) -> tuple[str, str, tuple[str, ...]]:
+        site, thing = self.pick(SITES)
+        body, form, tags = self.compose(spec)
+        tone = self.rng.randrange(4)
+        opener = self.pick(OPENERS).format(site=site)
+        if tone == 0:
+            text = f"{opener} {body}"
+        elif tone == 1:
+            text = f"{opener} {body} {self.pick(CLOSERS).format(thing=thing)}".strip()
+        elif tone == 2:
+            text = f"Please help with {site}. {body}"
+        else:
+            text = f"{body} This is for {site}, {self.pick(('so be careful', 'so fly carefully', 'keep it tidy'))}."
+        return text, f"scenario{tone}/{form}", tags
+
+
+def wrap(bearing: float) -> float:
+    return float(round(bearing % 360.0, 6) % 360.0)

@@ -21,7 +21,9 @@ import tokenize
 from dataclasses import dataclass
 
 from ..evaluation.scoring import fly
-from .tasks import OPPOSITE, Land, Move, Square, Step, TakeOff, TaskSpec, Turn
+from ..contract import wrap_heading
+from .tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step, TakeOff,
+                    TaskSpec, Turn, square_leg_headings)
 
 POSITION = "x, y, z = aw.get_drone_position()"
 YAW = "yaw = math.radians(aw.get_yaw())"
@@ -80,8 +82,66 @@ def _move_lines(move: Move) -> list[str]:
         return [POSITION, f"aw.fly_to([x, y, {_term('z', d, -1 if move.direction == 'up' else 1)}])"]
     if move.frame == "body":
         return [POSITION, YAW, f"forward, right, up = {', '.join(_body_offset_exprs(move))}", BODY_TARGET]
+    if move.angle is not None:  # slanted, in the world frame: the horizontal part on its axis
+        forward, right, up = _body_offset_exprs(move)
+        return [POSITION, f"aw.fly_to([{_axis_term('x', forward)}, {_axis_term('y', right)}, "
+                          f"{_axis_term('z', up, down=True)}])"]
     x_expr, y_expr = _world_xy(move.direction, d)
     return [POSITION, f"aw.fly_to([{x_expr}, {y_expr}, z])"]
+
+
+def _axis_term(base: str, amount: str, down: bool = False) -> str:
+    """``base`` plus a signed amount ("-5" subtracts); ``down``: the NED z axis, where up is minus."""
+    if amount == "0":
+        return base
+    negative = amount.startswith("-")
+    magnitude = amount[1:] if negative else amount
+    return _term(base, magnitude, (-1 if negative else 1) * (-1 if down else 1))
+
+
+def _offset_lines(offset: Offset) -> list[str]:
+    f, r, u = (str(v) for v in (offset.forward, offset.right, offset.up))
+    if offset.frame == "body":
+        return [POSITION, YAW, f"forward, right, up = {f}, {r}, {u}", BODY_TARGET]
+    return [POSITION, f"aw.fly_to([{_axis_term('x', f)}, {_axis_term('y', r)}, {_axis_term('z', u, down=True)}])"]
+
+
+# the heading rules of shapes other than squares and rectangles, from the leg and the turning sense
+SHAPE_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "tail": "math.degrees(math.atan2(dy, dx)) + 180"}
+# squares and rectangles read theirs from the next leg, as squares always have
+RECTANGLE_HEADING = {"travel": LEG_HEADING["travel"], "tail": LEG_HEADING["opposite"], "inward": LEG_HEADING["inside"],
+                     "outward": "math.degrees(math.atan2(next_dy, next_dx)) + 180"}
+
+
+def _shape_lines(shape: Shape) -> list[str]:
+    """Every shape is ``legs = [...]`` and one ``for side in range(n)`` loop over it."""
+    n = shape.count
+    if shape.frame == "body":
+        sign = "+" if shape.sense > 0 else "-"
+        return [f"legs = [{', '.join(str(length) for length in shape.lengths)}]",
+                f"for side in range({n}):",
+                "    if side > 0:",
+                f"        aw.set_yaw(aw.get_yaw() {sign} {shape.exterior:g})",
+                f"    {POSITION}", f"    {YAW}", "    forward, right, up = legs[side], 0, 0", f"    {BODY_TARGET}"]
+    if shape.axis_aligned:
+        offsets = [(int(north), int(east)) for north, east in shape.leg_offsets()]
+        lines = ["legs = [" + ", ".join(f"({dx}, {dy})" for dx, dy in offsets) + "]"]
+        heading = RECTANGLE_HEADING.get(shape.heading)
+    else:
+        length = shape.lengths[0]
+        bearings = ", ".join(f"{b:g}" for b in shape.bearings())
+        lines = [f"legs = [({length} * math.cos(math.radians(bearing)), {length} * math.sin(math.radians(bearing)))"
+                 f" for bearing in [{bearings}]]"]
+        heading = SHAPE_HEADING.get(shape.heading)
+        if shape.heading in ("inward", "outward"):  # the inside is to the right of a clockwise shape
+            plus = (shape.heading == "inward") == (shape.sense > 0)
+            heading = f"{SHAPE_HEADING['travel']} {'+' if plus else '-'} 90"
+    lines += [f"for side in range({n}):", "    dx, dy = legs[side]"]
+    if heading and "next_dx" in heading:
+        lines.append(f"    next_dx, next_dy = legs[(side + 1) % {n}]")
+    if heading:
+        lines.append(f"    aw.set_yaw({heading})")
+    return lines + [f"    {POSITION}", "    aw.fly_to([x + dx, y + dy, z])"]
 
 
 def _leg_offset(direction: str, side: int) -> tuple[int, int]:
@@ -139,33 +199,194 @@ def describe(step: Step) -> str:
     if isinstance(step, Move):
         where = f" at {step.angle} degrees {step.vertical}" if step.angle is not None else ""
         return f"move {step.distance} m {step.direction}{where} in the {step.frame} frame"
+    if isinstance(step, Offset):
+        return f"move ({step.forward}, {step.right}, {step.up}) m at once in the {step.frame} frame"
+    if isinstance(step, Shape):
+        turning = "clockwise" if step.sense > 0 else "counterclockwise"
+        return f"{step.kind} of legs {', '.join(map(str, step.lengths))} m in the {step.frame} frame, {turning}, heading {step.heading}"
+    if isinstance(step, Repeat):
+        return f"{step.times} times: " + "; ".join(describe(s) for s in step.body)
+    if isinstance(step, Return):
+        return "back to the start" if step.target is None else f"back to the point after step {step.target + 1}"
+    if isinstance(step, Retrace):
+        return "back the way it came: steps " + ", ".join(str(i + 1) for i in step.moves)
+    if isinstance(step, Again):
+        return f"step {step.index + 1} again"
     rule = {"none": "", "travel": ", facing the direction of travel", "opposite": ", facing backward",
             "inside": ", facing the inside", "turn-right": ", turning right at corners",
             "turn-left": ", turning left at corners"}[step.heading]
     return f"{step.side} m square in the {step.frame} frame: {', '.join(step.legs)}{rule}"
 
 
+def _point_name(index: int | None) -> str:
+    """The variable that holds the position after top-level step ``index`` (None: the start)."""
+    return "start" if index is None else f"point{index + 1}"
+
+
+def _points_needed(steps: tuple[Step, ...]) -> set[int | None]:
+    needed: set[int | None] = set()
+    for step in steps:
+        if isinstance(step, Return):
+            needed.add(step.target)
+        elif isinstance(step, Retrace):
+            needed.update(index - 1 if index else None for index in step.moves)
+    return needed
+
+
 def compile_program(steps: tuple[Step, ...], comments: bool = False) -> str:
     blocks: list[list[str]] = []
     previous_square: Square | None = None
-    for step in steps:
+    needed = _points_needed(steps)
+
+    def step_lines(step: Step) -> list[str]:
+        nonlocal previous_square
         if isinstance(step, TakeOff):
-            lines = ["aw.takeoff()"]
-        elif isinstance(step, Land):
-            lines = ["aw.land()"]
-        elif isinstance(step, Turn):
-            lines = _turn_lines(step)
-        elif isinstance(step, Move):
-            lines = _move_lines(step)
-        else:
-            lines = _square_lines(step, previous_square)
-            if step.frame == "world":
-                previous_square = step
+            return ["aw.takeoff()"]
+        if isinstance(step, Land):
+            return ["aw.land()"]
+        if isinstance(step, Turn):
+            return _turn_lines(step)
+        if isinstance(step, Move):
+            return _move_lines(step)
+        if isinstance(step, Offset):
+            return _offset_lines(step)
+        if isinstance(step, Shape):
+            return _shape_lines(step)
+        if isinstance(step, Repeat):
+            inner = [line for s in step.body for line in step_lines(s)]
+            return [f"for repeat in range({step.times}):"] + [f"    {line}" for line in inner]
+        if isinstance(step, Again):
+            return step_lines(steps[step.index])
+        if isinstance(step, Return):
+            return [f"aw.fly_to({_point_name(step.target)})"]
+        if isinstance(step, Retrace):
+            return [f"aw.fly_to({_point_name(index - 1 if index else None)})" for index in step.moves]
+        lines = _square_lines(step, previous_square)
+        if step.frame == "world":
+            previous_square = step
+        return lines
+
+    if None in needed and not (steps and isinstance(steps[0], TakeOff)):
+        blocks.append([f"{_point_name(None)} = aw.get_drone_position()"])
+    for index, step in enumerate(steps):
+        lines = step_lines(step)
+        if index == 0 and isinstance(step, TakeOff) and None in needed:
+            lines = lines + [f"{_point_name(None)} = aw.get_drone_position()"]
+        if index in needed:
+            lines = lines + [f"{_point_name(index)} = aw.get_drone_position()"]
         blocks.append(([f"# {describe(step)}"] if comments else []) + lines)
     # Always imported, so that the first token a model writes does not have to anticipate whether
     # some later step needs trigonometry.
     body = ["import math"] + [line for block in blocks for line in block]
     return "\n".join(body) + "\n"
+
+
+# The table-of-steps style: every instruction is one literal list of (kind, a, b, c) steps and
+# then this loop, the same text for every program. Kinds: "body" (forward, right, up m), "world"
+# (north, east, up m), "turn" (a degrees, clockwise positive), "face" (heading a), "goto" (back to
+# points[a], the position before table step a), "takeoff" and "land".
+TABLE_LOOP = """points = [aw.get_drone_position() for i in range(len(steps) + 1)]
+for i in range(len(steps)):
+    kind, a, b, c = steps[i]
+    x, y, z = aw.get_drone_position()
+    yaw = math.radians(aw.get_yaw())
+    if kind == "takeoff":
+        aw.takeoff()
+    elif kind == "land":
+        aw.land()
+    elif kind == "turn":
+        aw.set_yaw(aw.get_yaw() + a)
+    elif kind == "face":
+        aw.set_yaw(a)
+    elif kind == "goto":
+        aw.fly_to(points[a])
+    elif kind == "world":
+        aw.fly_to([x + a, y + b, z - c])
+    else:
+        aw.fly_to([x + a * math.cos(yaw) - b * math.sin(yaw), y + a * math.sin(yaw) + b * math.cos(yaw), z - c])
+    points[i + 1] = aw.get_drone_position()
+"""
+
+
+def _entry(kind: str, a="0", b="0", c="0") -> str:
+    return f'("{kind}", {a}, {b}, {c})'
+
+
+def _table_move(move: Move) -> str:
+    if move.direction in ("up", "down"):
+        return _entry(move.frame, "0", "0", str(move.distance) if move.direction == "up" else f"-{move.distance}")
+    return _entry(move.frame, *_body_offset_exprs(move))
+
+
+def table_entries(steps: tuple[Step, ...]) -> list[str]:
+    """The table rows of ``steps``; a return or a retrace names the row whose start it flies back to."""
+    entries: list[str] = []
+    first: list[int] = []  # the first row of each top-level step
+    start_point = 1 if steps and isinstance(steps[0], TakeOff) else 0
+
+    def rows(step: Step) -> list[str]:
+        if isinstance(step, TakeOff):
+            return [_entry("takeoff")]
+        if isinstance(step, Land):
+            return [_entry("land")]
+        if isinstance(step, Turn):
+            return [_entry("face", _heading(step.to))] if step.to is not None else [_entry("turn", f"{step.by:g}")]
+        if isinstance(step, Move):
+            return [_table_move(step)]
+        if isinstance(step, Offset):
+            return [_entry(step.frame, str(step.forward), str(step.right), str(step.up))]
+        if isinstance(step, Square):
+            if step.frame == "body" and step.heading in ("turn-right", "turn-left"):
+                turn = _entry("turn", "90" if step.heading == "turn-right" else "-90")
+                legs = [_entry("body", str(step.side))] * 4
+                return [legs[0], turn, legs[1], turn, legs[2], turn, legs[3]]
+            out = []
+            for leg, heading in zip(step.legs, square_leg_headings(step)):
+                if heading is not None:
+                    out.append(_entry("face", _heading(heading)))
+                north, east = _leg_offset(leg, step.side)
+                out.append(_entry(step.frame, str(north), str(east)))
+            return out
+        if isinstance(step, Shape):
+            out = []
+            if step.frame == "body":
+                for i, length in enumerate(step.lengths):
+                    if i:
+                        out.append(_entry("turn", f"{step.exterior * step.sense:g}"))
+                    out.append(_entry("body", str(length)))
+                return out
+            for bearing, length, (north, east), heading in zip(step.bearings(), step.lengths, step.leg_offsets(),
+                                                               step.leg_headings()):
+                if heading is not None:
+                    out.append(_entry("face", _heading(heading)))
+                if bearing % 90 == 0:
+                    out.append(_entry("world", str(int(north)), str(int(east))))
+                else:
+                    out.append(_entry("world", f"{length} * math.cos(math.radians({bearing:g}))",
+                                      f"{length} * math.sin(math.radians({bearing:g}))"))
+            return out
+        if isinstance(step, Repeat):
+            return [row for _ in range(step.times) for s in step.body for row in rows(s)]
+        if isinstance(step, Again):
+            return rows(steps[step.index])
+        if isinstance(step, Return):
+            return [_entry("goto", str(start_point if step.target is None else first[step.target + 1]))]
+        if isinstance(step, Retrace):
+            return [_entry("goto", str(first[index])) for index in step.moves]
+        raise TypeError(step)
+
+    for step in steps:
+        first.append(len(entries))
+        entries += rows(step)
+    return entries
+
+
+def compile_table(steps: tuple[Step, ...], comments: bool = False) -> str:
+    notes = [f"# {i + 1}. {describe(step)}" for i, step in enumerate(steps)] if comments else []
+    return "\n".join(["import math", *notes, "steps = [" + ", ".join(table_entries(steps)) + "]"]) + "\n" + TABLE_LOOP
+
+
+PROGRAM_STYLES = ("blocks", "table")
 
 
 def strip_comments(source: str) -> str:
@@ -203,8 +424,10 @@ def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3) ->
     return Verification(True)
 
 
-def verified_program(spec: TaskSpec, comments: bool) -> tuple[str, Verification]:
-    source = compile_program(spec.steps, comments=True)
+def verified_program(spec: TaskSpec, comments: bool, style: str = "blocks") -> tuple[str, Verification]:
+    if style not in PROGRAM_STYLES:
+        raise ValueError(f"unknown program style {style!r}; styles are {', '.join(PROGRAM_STYLES)}")
+    source = (compile_table if style == "table" else compile_program)(spec.steps, comments=True)
     if not comments:
         source = strip_comments(source)
     return source, verify(source, spec.transitions)

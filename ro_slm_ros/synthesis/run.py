@@ -3,7 +3,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import random
+import re
 import statistics
 from collections import Counter
 from dataclasses import asdict, dataclass, field
@@ -12,16 +14,17 @@ from pathlib import Path
 import yaml
 from tqdm import tqdm
 
-from ..config import settings_dataclass
+from ..config import settings_dataclass, share_dir
 from ..evaluation.suites import BUILT_IN, load_suite
 from ..prompt import chat_messages
 from .decontamination import Decontaminator
-from .language import Realiser
-from .programs import verified_program
+from .language import NUMBER_WORDS, Composer, Realiser
+from .programs import PROGRAM_STYLES, verified_program
 from .teacher import Teacher
 from .tasks import MIN_ALTITUDE_M, SamplerConfig, TaskSampler, TaskSpec, plan_key
 
 PROMPT_STYLE = "compact"
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -37,6 +40,12 @@ class SynthConfig:
     max_jaccard: float = 0.35
     teacher_batches: int = 0  # LLM-teacher F1 requests (needs --teacher-url)
     teacher_counts: dict[str, int] = field(default_factory=lambda: {"simple": 3, "complex": 2})
+    # share of plans drawn as compositional sequences (tasks.TaskSampler.compositional); at 0 the
+    # sampler draws exactly what it drew before compositional tasks existed
+    compositional_share: float = 0.0
+    # "blocks": one block of code per step (loops for squares, shapes and repetitions); "table":
+    # one literal table of steps and the same fixed loop for every program (programs.TABLE_LOOP)
+    program_style: str = "blocks"
     sampler: SamplerConfig = field(default_factory=SamplerConfig)
 
     @staticmethod
@@ -50,12 +59,46 @@ class SynthConfig:
             sampler_raw["diagonal_angles_deg"] = tuple(sampler_raw["diagonal_angles_deg"])
         if "simple_actions" in sampler_raw:
             sampler_raw["simple_actions"] = {int(k): v for k, v in sampler_raw["simple_actions"].items()}
+        if "composition_steps" in sampler_raw:
+            sampler_raw["composition_steps"] = {int(k): v for k, v in sampler_raw["composition_steps"].items()}
+        for key in ("composition_heading_rules", "slant_angles_deg", "zigzag_angles_deg", "polygon_sides",
+                    "repeat_times"):
+            if key in sampler_raw:
+                sampler_raw[key] = tuple(sampler_raw[key])
         sampler = settings_dataclass(SamplerConfig, sampler_raw, "synthesis sampler")
-        return settings_dataclass(SynthConfig, {**raw, "sampler": sampler}, "synthesis")
+        config = settings_dataclass(SynthConfig, {**raw, "sampler": sampler}, "synthesis")
+        if config.program_style not in PROGRAM_STYLES:
+            raise ValueError(f"unknown program_style {config.program_style!r}; styles are {', '.join(PROGRAM_STYLES)}")
+        return config
 
 
 def benchmark_instructions() -> dict[str, str]:
     return {task.id: task.instruction for name in BUILT_IN for task in load_suite(name)[1]}
+
+
+def dev_suite_paths() -> dict[str, Path]:
+    """The held-out development sets that training data is decontaminated against, besides the benchmark:
+    the project's dev suite and the independent operator dev set (``../shared/devset``)."""
+    root = share_dir()
+    return {"dev_suite": root / "suites" / "dev.jsonl",
+            "operator_devset": root.parent / "shared" / "devset" / "operator_dev.jsonl"}
+
+
+def held_out_instructions() -> dict[str, dict[str, str]]:
+    """Instructions no training pair may resemble, by source: the four benchmark suites, then each dev set
+    that exists (an absent one is skipped with a logged note)."""
+    sources = {"benchmark": benchmark_instructions()}
+    for name, path in dev_suite_paths().items():
+        if not path.is_file():
+            log.warning("decontamination: %s not found at %s; skipped", name, path)
+            continue
+        sources[name] = {task.id: task.instruction for task in load_suite(str(path))[1]}
+    return sources
+
+
+def decontamination_instructions() -> dict[str, str]:
+    """id -> instruction over every held-out source (benchmark suites, dev suite, operator dev set)."""
+    return {key: text for source in held_out_instructions().values() for key, text in source.items()}
 
 
 def is_val(key: str, fraction: float) -> bool:
@@ -72,7 +115,10 @@ def sample_plans(config: SynthConfig, rng: random.Random) -> tuple[dict[str, lis
         attempts = 0
         while len(plans) < config.plans and attempts < config.plans * 50:
             attempts += 1
-            spec = sampler.simple() if rng.random() < config.simple_share else sampler.square_task()
+            if config.compositional_share and rng.random() < config.compositional_share:
+                spec = sampler.compositional()
+            else:
+                spec = sampler.simple() if rng.random() < config.simple_share else sampler.square_task()
             if spec.lowest_altitude_m() < MIN_ALTITUDE_M:
                 rejected["below minimum altitude"] += 1
                 continue
@@ -90,6 +136,7 @@ def sample_plans(config: SynthConfig, rng: random.Random) -> tuple[dict[str, lis
 class Admission:
     """Deduplication and decontamination of instructions, with the figures stats.json reports."""
     decontaminator: Decontaminator
+    sources: dict[str, int] = field(default_factory=dict)  # held-out source -> instructions it holds
     seen: set[str] = field(default_factory=set)
     excluded: Counter = field(default_factory=Counter)
     kept: list[tuple[float, float]] = field(default_factory=list)
@@ -123,24 +170,34 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
     rng = random.Random(seed)
     plans, rejected = sample_plans(config, rng)
     realiser = Realiser(rng)
-    admission = Admission(Decontaminator(benchmark_instructions(), config.ngram, config.max_containment,
-                                         config.max_jaccard))
+    composer = Composer(rng)  # the same random stream; used for compositional specs only
+    held_out = held_out_instructions()
+    admission = Admission(Decontaminator({k: t for source in held_out.values() for k, t in source.items()},
+                                         config.ngram, config.max_containment, config.max_jaccard),
+                          {name: len(source) for name, source in held_out.items()})
     rows: dict[str, list[dict]] = {"train": [], "val": []}
     verification_failures: list[dict] = []
     for plan_id, (key, specs) in enumerate(tqdm(plans.items(), desc="pairs", unit="plan")):
         split = "val" if is_val(key, config.val_fraction) else "train"
         for spec in specs:
-            code, verification = verified_program(spec, config.keep_comments)
+            code, verification = verified_program(spec, config.keep_comments, config.program_style)
             if not verification.ok:
                 verification_failures.append({"plan": key, "family": spec.family, "reason": verification.reason})
                 continue
-            wordings = [("plain", realiser.instruction(spec)) for _ in range(config.wordings_per_plan)]
-            wordings += [("augmented", realiser.scenario(spec)) for _ in range(config.scenarios_per_plan)]
-            for source, instruction in wordings:
+            if spec.family == "compositional":
+                wordings = [("plain", *composer.instruction(spec)) for _ in range(config.wordings_per_plan)]
+                wordings += [("augmented", *composer.scenario(spec)) for _ in range(config.scenarios_per_plan)]
+            else:
+                wordings = [("plain", realiser.instruction(spec), None, ()) for _ in range(config.wordings_per_plan)]
+                wordings += [("augmented", realiser.scenario(spec), None, ()) for _ in range(config.scenarios_per_plan)]
+            for source, instruction, form, tags in wordings:
                 if admission.admit(instruction):
-                    rows[split].append(chat_row(instruction, code, {
-                        "family": spec.family, "complexity": spec.complexity, "wording": source,
-                        "plan": spec.transitions, "plan_id": plan_id, "seed": seed}))
+                    meta = {"family": spec.family, "complexity": spec.complexity, "wording": source,
+                            "plan": spec.transitions, "plan_id": plan_id, "seed": seed}
+                    if form is not None:  # compositional rows name their wording form and what they contain
+                        meta["form"] = form
+                        meta["forms"] = sorted(set(spec.forms) | set(tags))
+                    rows[split].append(chat_row(instruction, code, meta))
     teacher_stats = _teach(teacher, config, rows, admission, rng, seed, len(plans)) if teacher else None
     out.mkdir(parents=True, exist_ok=True)
     for split, items in rows.items():
@@ -161,6 +218,7 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
         "verification": {"checked": sum(len(s) for s in plans.values()),
                          "failed": len(verification_failures), "failures": verification_failures[:20]},
         "decontamination": _overlap_stats(admission),
+        "templates": template_stats(rows["train"] + rows["val"]),
         "sha256": {split: hashlib.sha256((out / f"{split}.jsonl").read_bytes()).hexdigest() for split in rows},
     }
     if teacher_stats is not None:
@@ -197,12 +255,54 @@ def _teach(teacher: Teacher, config: SynthConfig, rows: dict[str, list[dict]], a
             **teacher.stats()}
 
 
+_MASKS = [(re.compile(r"\d+(\.\d+)?"), "#"),
+          (re.compile(r"\b(" + "|".join(sorted(set(NUMBER_WORDS.values()), key=len, reverse=True)) + r")\b"), "#"),
+          (re.compile(r"(?<=#)( ?-?(m|meters?|metres?|degrees?|deg|°))"), " U"),
+          (re.compile(r"\b(north|south|east|west|forwards?|backwards?|back|ahead|left|right|up|upwards?|down|"
+                      r"downward|clockwise|counterclockwise|counter-clockwise|anticlockwise)\b"), "D")]
+
+
+def wording_skeleton(text: str) -> str:
+    """An instruction with numbers, units and directions masked: the template it was written from,
+    for rows whose realiser records none (the sentence-template families)."""
+    skeleton = text.lower()
+    for pattern, mask in _MASKS:
+        skeleton = pattern.sub(mask, skeleton)
+    return skeleton
+
+
+def template_stats(rows: list[dict]) -> dict:
+    """How much of the data its most common templates cover. A compositional row's template is its
+    recorded form id (wrapper, ordering form and each clause's template); any other row's is its
+    wording skeleton."""
+    if not rows:
+        return {"max_template_share": 0.0}
+    forms = Counter(r["meta"].get("form") or "skeleton:" + wording_skeleton(r["messages"][1]["content"]) for r in rows)
+    skeletons = Counter(wording_skeleton(r["messages"][1]["content"]) for r in rows)
+    composed = [r["meta"] for r in rows if "form" in r["meta"]]
+    out = {"rows": len(rows), "distinct_templates": len(forms),
+           "max_template_share": round(forms.most_common(1)[0][1] / len(rows), 4),
+           "most_common": [[form, round(count / len(rows), 4)] for form, count in forms.most_common(5)],
+           # the same measure for every row, recorded form or not: the share of the commonest skeleton
+           "max_skeleton_share": round(skeletons.most_common(1)[0][1] / len(rows), 4),
+           "compositional_rows": len(composed)}
+    if composed:
+        orders = Counter(m["form"].split("/")[-2] for m in composed)
+        clauses = Counter(c for m in composed for c in m["form"].split("/")[-1].split("+"))
+        out.update({
+            "max_ordering_form_share": round(orders.most_common(1)[0][1] / len(composed), 4),
+            "max_clause_template_share": round(clauses.most_common(1)[0][1] / sum(clauses.values()), 4),
+            "forms": dict(sorted(Counter(f for m in composed for f in m["forms"]).items()))})
+    return out
+
+
 def _overlap_stats(admission: Admission) -> dict:
     decontaminator = admission.decontaminator
     containment = sorted(c for c, _ in admission.kept) or [0.0]
     jaccard = sorted(j for _, j in admission.kept) or [0.0]
     return {
-        "benchmark_instructions": len(decontaminator.benchmark),
+        "benchmark_instructions": admission.sources.get("benchmark", len(decontaminator.benchmark)),
+        "held_out_instructions": dict(admission.sources) or {"benchmark": len(decontaminator.benchmark)},
         "ngram": decontaminator.n,
         "thresholds": {"containment": decontaminator.max_containment, "jaccard": decontaminator.max_jaccard},
         "excluded": dict(admission.excluded),

@@ -103,7 +103,118 @@ class Square:
     frame_stated: bool = True
 
 
-Step = TakeOff | Land | Turn | Move | Square
+@dataclass(frozen=True)
+class Offset:
+    """One straight move on two or three axes at once ("6 m north and 4 m east at the same time").
+
+    World frame: (north, east, up) metres; body frame: (forward, right, up) metres.
+    """
+    frame: str
+    forward: int
+    right: int
+    up: int
+
+    def body_offset(self) -> tuple[float, float, float]:
+        return (float(self.forward), float(self.right), float(self.up))
+
+    @property
+    def axes(self) -> int:
+        return sum(1 for v in (self.forward, self.right, self.up) if v)
+
+
+SHAPE_SIDES = {"square": 4, "rectangle": 4, "triangle": 3}
+POLYGON_NAMES = {5: "pentagon", 6: "hexagon", 8: "octagon"}
+
+
+@dataclass(frozen=True)
+class Shape:
+    """A closed shape or a zig-zag, flown as one loop over its legs.
+
+    * world frame: leg ``i`` goes on the compass bearing ``bearings()[i]``; ``start`` is the first
+      leg's bearing, ``sense`` +1 turns clockwise (right) at the corners, -1 counterclockwise.
+      ``heading`` is the rule applied on every leg: "held" (no turning), "travel" (face the leg),
+      "tail" (tail first), "inward" (face the shape's inside, perpendicular to the leg) or
+      "outward" (face away from it).
+    * body frame (``heading`` "turn"): fly forward each leg and turn by the exterior angle, toward
+      ``sense``, at each corner.
+
+    A zig-zag has ``count`` legs, alternating ``angle`` degrees either side of the line ``start``,
+    the first toward ``sense`` (+1: the right of the line).
+    """
+    kind: str                 # square, rectangle, triangle, polygon, zigzag
+    lengths: tuple[int, ...]  # one per leg
+    start: float = 0.0
+    sense: int = 1
+    heading: str = "held"
+    frame: str = "world"
+    angle: int | None = None  # zig-zag only
+
+    @property
+    def count(self) -> int:
+        return len(self.lengths)
+
+    @property
+    def exterior(self) -> float:
+        return 360.0 / self.count
+
+    def bearings(self) -> list[float]:
+        if self.kind == "zigzag":
+            return [wrap_heading(self.start + self.angle * self.sense * (1 if i % 2 == 0 else -1))
+                    for i in range(self.count)]
+        return [wrap_heading(self.start + i * self.exterior * self.sense) for i in range(self.count)]
+
+    @property
+    def axis_aligned(self) -> bool:
+        return all(b % 90 == 0 for b in self.bearings())
+
+    def leg_offsets(self) -> list[tuple[float, float]]:
+        """World (north, east) metres of each leg."""
+        out = []
+        for bearing, length in zip(self.bearings(), self.lengths):
+            if bearing % 90 == 0:
+                out.append({0: (length, 0), 90: (0, length), 180: (-length, 0), 270: (0, -length)}[int(bearing)])
+            else:
+                out.append((length * math.cos(math.radians(bearing)), length * math.sin(math.radians(bearing))))
+        return out
+
+    def leg_headings(self) -> list[float | None]:
+        offset = {"held": None, "travel": 0.0, "tail": 180.0, "inward": 90.0 * self.sense,
+                  "outward": -90.0 * self.sense}[self.heading]
+        if offset is None:
+            return [None] * self.count
+        return [wrap_heading(b + offset) for b in self.bearings()]
+
+
+@dataclass(frozen=True)
+class Repeat:
+    """``body`` (one or two steps) flown ``times`` times; ``wording`` "times", "twice" or "again"."""
+    body: tuple
+    times: int
+    wording: str = "times"
+
+
+@dataclass(frozen=True)
+class Return:
+    """Straight back, in one move, to the start (``target`` None) or to where the drone was after
+    the task's step ``target`` (0-based)."""
+    target: int | None = None
+
+
+@dataclass(frozen=True)
+class Retrace:
+    """Back the way it came: the moves at step indexes ``moves`` (newest first), each flown
+    negated, that is back to the point it started from; turns are not undone."""
+    moves: tuple[int, ...]
+    everything: bool = True  # the wording says "the way you came" (all moves) or "the last N moves"
+
+
+@dataclass(frozen=True)
+class Again:
+    """The task's step ``index`` (0-based) flown once more, referred to by its position."""
+    index: int
+
+
+Step = TakeOff | Land | Turn | Move | Square | Offset | Shape | Repeat | Return | Retrace | Again
 
 
 @dataclass(frozen=True)
@@ -112,6 +223,7 @@ class TaskSpec:
     complexity: str  # "simple-N" or Low/Medium/High/Very High
     steps: tuple[Step, ...]
     held_heading: float | None = None  # a fixed heading that the wording states once for a square
+    forms: tuple[str, ...] = ()  # compositional forms the spec contains (tags for stats and tests)
 
     @cached_property
     def transitions(self) -> list[list[float]]:
@@ -150,7 +262,9 @@ def square_leg_headings(square: Square) -> list[float | None]:
 def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
     """Transitions [dx, dy, dz, dyaw] from hovering at yaw 0; zero-size steps produce none."""
     yaw, z = 0.0, START_Z_M
+    x = y = 0.0
     out: list[list[float]] = []
+    after: list[tuple[float, float, float]] = []  # the position after each top-level step
 
     def turn_to(heading: float) -> None:
         nonlocal yaw
@@ -160,16 +274,27 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
         yaw = wrap_heading(heading)
 
     def move(offset_body: tuple[float, float, float], frame: str) -> None:
-        nonlocal z
+        nonlocal x, y, z
         forward, right, up = offset_body
         dx, dy, dz = body_to_world(offset_body, yaw) if frame == "body" else (forward, right, -up)
         out.append([dx, dy, dz, 0.0])
-        z += dz
+        x, y, z = x + dx, y + dy, z + dz
 
-    for step in steps:
+    def go_to(point: tuple[float, float, float]) -> None:
+        nonlocal x, y, z
+        delta = [point[0] - x, point[1] - y, point[2] - z]
+        if any(abs(v) > 1e-9 for v in delta):
+            out.append([*delta, 0.0])
+        x, y, z = point
+
+    def before(index: int) -> tuple[float, float, float]:
+        return after[index - 1] if index else (0.0, 0.0, START_Z_M)
+
+    def fly(step: Step) -> None:
+        nonlocal z
         if isinstance(step, Turn):
             turn_to(step.to if step.to is not None else yaw + step.by)
-        elif isinstance(step, Move):
+        elif isinstance(step, (Move, Offset)):
             move(step.body_offset(), step.frame)
         elif isinstance(step, Square):
             if step.frame == "body" and step.heading in ("turn-right", "turn-left"):
@@ -184,9 +309,35 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
                         turn_to(heading)
                     offset = Move(step.frame, leg, step.side).body_offset()
                     move(offset, step.frame)
+        elif isinstance(step, Shape):
+            if step.frame == "body":
+                for i, length in enumerate(step.lengths):
+                    if i:
+                        turn_to(yaw + step.exterior * step.sense)
+                    move((float(length), 0.0, 0.0), "body")
+            else:
+                for (north, east), heading in zip(step.leg_offsets(), step.leg_headings()):
+                    if heading is not None:
+                        turn_to(heading)
+                    move((north, east, 0.0), "world")
+        elif isinstance(step, Repeat):
+            for _ in range(step.times):
+                for inner in step.body:
+                    fly(inner)
+        elif isinstance(step, Again):
+            fly(steps[step.index])
+        elif isinstance(step, Return):
+            go_to(before(0) if step.target is None else after[step.target])
+        elif isinstance(step, Retrace):
+            for index in step.moves:
+                go_to(before(index))
         elif isinstance(step, Land):
             out.append([0.0, 0.0, GROUND_Z_M - z, 0.0])
             z = GROUND_Z_M
+
+    for step in steps:
+        fly(step)
+        after.append((x, y, z))
     return [[round(v, 6) + 0.0 for v in t] for t in out]
 
 
@@ -205,6 +356,25 @@ class SamplerConfig:
     # share of figure-8s whose second square goes straight on through the crossing (so the two
     # squares turn opposite ways); the others start it against the first square's first leg
     figure8_crossing: float = 0.5
+    # compositional tasks (drawn only where SynthConfig.compositional_share > 0): a sequence of
+    # top-level steps, each of a kind drawn independently
+    composition_steps: dict[int, float] = field(default_factory=lambda: {
+        1: 0.08, 2: 0.15, 3: 0.16, 4: 0.15, 5: 0.13, 6: 0.12, 7: 0.11, 8: 0.1})
+    composition_kinds: dict[str, float] = field(default_factory=lambda: {
+        "body": 0.12, "world": 0.12, "vertical": 0.08, "diagonal-2-axis": 0.08, "diagonal-3-axis": 0.05,
+        "slanted": 0.07, "turn": 0.1, "heading": 0.08, "shape": 0.1, "repetition": 0.07,
+        "return-direct": 0.035, "return-point": 0.025, "retrace": 0.04, "reference": 0.03})
+    composition_shapes: dict[str, float] = field(default_factory=lambda: {
+        "square": 0.15, "rectangle": 0.3, "triangle": 0.2, "polygon": 0.15, "zigzag": 0.2})
+    composition_heading_rules: tuple[str, ...] = ("held", "travel", "tail", "inward", "outward")
+    composition_turn_step_deg: int = 15
+    composition_body_shapes: float = 0.25  # share of closed shapes flown by turning at each corner
+    composition_takeoff: float = 0.2
+    composition_land: float = 0.12
+    slant_angles_deg: tuple[int, ...] = (15, 20, 30, 45, 60)
+    zigzag_angles_deg: tuple[int, ...] = (30, 45, 60)
+    polygon_sides: tuple[int, ...] = (5, 6, 8)
+    repeat_times: tuple[int, ...] = (2, 3, 4)
 
 
 COMPLEXITY = {"square": "Low", "square-heading": "Medium", "square-repeat": "Medium",
@@ -341,3 +511,143 @@ class TaskSampler:
                 legs = tuple(OPPOSITE[leg] for leg in first.legs)
             steps += [first, self._square(side, legs=legs, heading=rules[1], quadrant=other, relation="figure-8")]
         return TaskSpec(family, COMPLEXITY[family], tuple(steps), held)
+
+    # compositional tasks ------------------------------------------------------------------------
+    def compositional(self) -> TaskSpec:
+        """A sequence of 1-8 top-level steps, each of a kind drawn on its own."""
+        rng, config = self.rng, self.config
+        count = int(self._weighted(config.composition_steps))
+        steps: list[Step] = []
+        tags: set[str] = {f"steps-{count}"}
+        if count >= 2 and rng.random() < config.composition_takeoff:
+            steps.append(TakeOff())
+            tags.add("takeoff")
+        land = count >= 2 and rng.random() < config.composition_land
+        tries = 0
+        while len(steps) < count - land and tries < 200:
+            tries += 1
+            kind = self._weighted(config.composition_kinds)
+            step = self._composition_step(kind, steps)
+            if step is None:
+                continue
+            steps.append(step)
+            tags.add(kind)
+            if isinstance(step, Shape):
+                tags.add({"polygon": "polygon", "zigzag": "zig-zag"}.get(step.kind, step.kind))
+                tags.add(f"heading-{step.heading}")
+            if isinstance(step, Repeat):
+                tags.add(f"repetition-{step.wording}")
+        if land:
+            steps.append(Land())
+            tags.add("land")
+        return TaskSpec("compositional", f"steps-{len(steps)}", tuple(steps), forms=tuple(sorted(tags)))
+
+    def _signed_distance(self) -> int:
+        return self.distance() * self.rng.choice((1, -1))
+
+    def _composition_step(self, kind: str, steps: list[Step]) -> Step | None:
+        rng, config = self.rng, self.config
+        horizontal = ("forward", "backward", "left", "right")
+        if kind in ("body", "world"):
+            return Move(kind, rng.choice(horizontal), self.distance(),
+                        compass_words=kind == "world" and rng.random() < 0.7)
+        if kind == "vertical":
+            return Move("world", rng.choice(("up", "down")), self.distance(), frame_stated=False)
+        if kind == "diagonal-2-axis":
+            frame = rng.choice(("world", "body"))
+            if rng.random() < 0.6:
+                return Offset(frame, self._signed_distance(), self._signed_distance(), 0)
+            if rng.random() < 0.5:
+                return Offset(frame, self._signed_distance(), 0, self._signed_distance())
+            return Offset(frame, 0, self._signed_distance(), self._signed_distance())
+        if kind == "diagonal-3-axis":
+            return Offset(rng.choice(("world", "body")), self._signed_distance(), self._signed_distance(),
+                          self._signed_distance())
+        if kind == "slanted":
+            frame = rng.choice(("world", "body"))
+            return Move(frame, rng.choice(horizontal), self.distance(), vertical=rng.choice(("up", "down")),
+                        angle=rng.choice(config.slant_angles_deg), compass_words=frame == "world")
+        if kind == "turn":
+            step = config.composition_turn_step_deg
+            return Turn(by=rng.randint(1, 180 // step) * step * rng.choice((1, -1)))
+        if kind == "heading":
+            heading = float(rng.randrange(8) * 45 if rng.random() < 0.3 else rng.randrange(4) * 90)
+            if abs(wrap_delta(heading - self._yaw(steps))) < 1e-9:
+                return None
+            return Turn(to=heading, as_heading_number=rng.random() < 0.2)
+        if kind == "shape":
+            return self._shape()
+        if kind == "repetition":
+            return self._repeat()
+        if kind == "return-direct":
+            return Return() if self._away(steps, (0.0, 0.0, 0.0)) else None
+        if kind == "return-point":
+            here = self._position(steps)
+            candidates = [i for i, s in enumerate(steps[:-1]) if not isinstance(s, (TakeOff, Turn))
+                          and math.dist(self._position(steps[:i + 1]), here) > 1.0]
+            return Return(rng.choice(candidates)) if candidates else None
+        if kind == "retrace":
+            return self._retrace(steps)
+        if kind == "reference":
+            candidates = [i for i, s in enumerate(steps) if isinstance(s, (Move, Offset))
+                          or (isinstance(s, Turn) and s.by is not None)]
+            return Again(rng.choice(candidates)) if candidates else None
+        raise ValueError(f"unknown composition kind {kind!r}")
+
+    def _shape(self) -> Shape:
+        rng, config = self.rng, self.config
+        kind = self._weighted(config.composition_shapes)
+        start = float(rng.randrange(4) * 90)
+        sense = rng.choice((1, -1))
+        if kind == "zigzag":
+            return Shape("zigzag", (self.distance(),) * rng.randint(3, 6), start, sense,
+                         rng.choice(("held", "travel", "tail")), angle=rng.choice(config.zigzag_angles_deg))
+        if kind == "rectangle":
+            width = self.distance()
+            height = rng.choice([d for d in range(config.distance_m[0], config.distance_m[1] + 1) if d != width])
+            lengths = (width, height, width, height)
+        else:
+            sides = rng.choice(config.polygon_sides) if kind == "polygon" else SHAPE_SIDES[kind]
+            lengths = (self.distance(),) * sides
+        if rng.random() < config.composition_body_shapes:
+            return Shape(kind, lengths, 0.0, sense, "turn", frame="body")
+        return Shape(kind, lengths, start, sense, rng.choice(config.composition_heading_rules))
+
+    def _repeat(self) -> Repeat:
+        rng = self.rng
+        body: list[Step] = [self._composition_step(rng.choice(("body", "world", "vertical", "diagonal-2-axis")), [])]
+        if rng.random() < 0.35:
+            body.insert(0, self._composition_step("turn", []))
+        elif rng.random() < 0.15:
+            body.append(self._composition_step(rng.choice(("body", "world", "vertical")), []))
+        times = rng.choice(self.config.repeat_times)
+        wording = rng.choice(("times", "twice", "again")) if times == 2 else rng.choice(("times", "times", "again"))
+        return Repeat(tuple(body), times, wording)
+
+    def _retrace(self, steps: list[Step]) -> Retrace | None:
+        """The newest run of plain moves (turns may sit among them) flown back, newest first."""
+        moves: list[int] = []
+        index = len(steps) - 1
+        while index >= 0 and isinstance(steps[index], (Move, Offset, Turn)):
+            if not isinstance(steps[index], Turn):
+                moves.append(index)
+            index -= 1
+        if not moves:
+            return None
+        everything = all(isinstance(s, TakeOff) for s in steps[:index + 1])
+        if not everything or (len(moves) > 1 and self.rng.random() < 0.3):
+            moves = moves[:self.rng.randint(1, len(moves))]
+            everything = everything and len(moves) == len([s for s in steps if isinstance(s, (Move, Offset))])
+        return Retrace(tuple(moves), everything)
+
+    @staticmethod
+    def _position(steps) -> tuple[float, float, float]:
+        transitions = expected_transitions(tuple(steps))
+        return tuple(sum(t[i] for t in transitions) for i in range(3))
+
+    def _away(self, steps, point) -> bool:
+        return math.dist(self._position(steps), point) > 1.0
+
+    @staticmethod
+    def _yaw(steps) -> float:
+        return wrap_heading(sum(t[3] for t in expected_transitions(tuple(steps))))

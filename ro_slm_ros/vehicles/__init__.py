@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from ..contract import AIRBORNE_MIN_ALTITUDE_M, GROUND_Z_M, wrap_delta, wrap_heading
-from ..executor import ProgramAborted, SkillError
+from ..errors import ProgramAborted, SkillError
 
 POLL_PERIOD_S = 0.02
 # A pose counts as reached once it is within tolerance and has stopped moving faster than this.
@@ -27,10 +27,21 @@ class VehicleState:
     position: tuple[float, float, float]  # world NED, metres
     yaw_deg: float  # [0, 360), clockwise from north
     airborne: bool
+    # As the vehicle reports them (not differenced from polls): NED m/s and deg/s.
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    yaw_rate_deg_s: float = 0.0
 
     @property
     def pose(self) -> tuple[float, float, float, float]:
         return (*self.position, self.yaw_deg)
+
+    @property
+    def speed(self) -> float:
+        return math.hypot(*self.velocity)
+
+    @property
+    def settled(self) -> bool:
+        return self.speed < SETTLED_SPEED_M_S and abs(self.yaw_rate_deg_s) < SETTLED_YAW_RATE_DEG_S
 
     @staticmethod
     def from_pose(x: float, y: float, z: float, yaw_deg: float) -> "VehicleState":
@@ -58,7 +69,14 @@ class Vehicle(abc.ABC):
         self.cancel = threading.Event()
 
     @abc.abstractmethod
-    def state(self) -> VehicleState: ...
+    def state(self) -> VehicleState:
+        """The latest reported state; raises ``SkillError`` when it is missing or stale."""
+
+    def readiness(self) -> str | None:
+        """None when the vehicle can be planned against and flown, otherwise why not.
+
+        Cheap and non-blocking: the node calls it from a timer before every pre-flight."""
+        return None
 
     @abc.abstractmethod
     def takeoff(self) -> None: ...
@@ -97,17 +115,10 @@ class Vehicle(abc.ABC):
     def _wait_for_pose(self, tolerance: Tolerance, position: tuple[float, float, float] | None,
                        yaw_deg: float | None, timeout_s: float, what: str,
                        while_waiting: Callable[[], None] = lambda: None) -> None:
-        previous = [self.state(), time.monotonic()]
-
         def settled() -> bool:
             while_waiting()
-            state, now = self.state(), time.monotonic()
-            dt = max(now - previous[1], 1e-3)
-            speed = math.dist(state.position, previous[0].position) / dt
-            yaw_rate = abs(wrap_delta(state.yaw_deg - previous[0].yaw_deg)) / dt
-            previous[:] = [state, now]
-            return (speed < SETTLED_SPEED_M_S and yaw_rate < SETTLED_YAW_RATE_DEG_S
-                    and tolerance.reached(state, position, yaw_deg))
+            state = self.state()
+            return state.settled and tolerance.reached(state, position, yaw_deg)
 
         self._wait_until(settled, timeout_s, what)
 

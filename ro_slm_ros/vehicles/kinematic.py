@@ -7,7 +7,7 @@ import time
 
 from ..contract import (FLY_SPEED_M_S, GROUND_Z_M, TAKEOFF_ALTITUDE_M, VERTICAL_SPEED_M_S,
                         YAW_RATE_DEG_S, wrap_delta, wrap_heading)
-from ..executor import ProgramAborted
+from ..errors import ProgramAborted
 from . import POLL_PERIOD_S, Tolerance, Vehicle, VehicleState
 
 BENCHMARK_START = VehicleState((0.0, 0.0, -10.0), 0.0, True)

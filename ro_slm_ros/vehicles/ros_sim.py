@@ -7,19 +7,23 @@ ROS interface of the simulated vehicle (under the prefix, default ``/roslm_sim``
 * ``setpoint`` (geometry_msgs/PoseStamped, subscribed): position + heading target, flown in a
   straight line at the contract speed.
 * ``takeoff`` and ``land`` (std_srvs/Trigger services).
+
+The pose carries no velocity, so the velocity and yaw rate are differenced between consecutive
+pose messages (by their header stamps), never between polls.
 """
 from __future__ import annotations
 
 import math
 import threading
 import time
+from dataclasses import replace
 
 from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from ..contract import FLY_SPEED_M_S, TAKEOFF_ALTITUDE_M, VERTICAL_SPEED_M_S, YAW_RATE_DEG_S, wrap_delta
-from ..executor import ProgramAborted, SkillError
+from ..errors import SkillError
 from . import POLL_PERIOD_S, Tolerance, Vehicle, VehicleState
 
 FRAME_ID = "local_ned"
@@ -58,6 +62,7 @@ class RosSimVehicle(Vehicle):
         self._margin_s = timeout_margin_s
         self._lock = threading.Lock()
         self._latest: VehicleState | None = None
+        self._latest_stamp = 0.0
         self._latest_at = 0.0
         prefix = prefix.rstrip("/")
         self._setpoints = node.create_publisher(PoseStamped, f"{prefix}/setpoint", 10)
@@ -66,9 +71,24 @@ class RosSimVehicle(Vehicle):
         self._land = node.create_client(Trigger, f"{prefix}/land")
 
     def _on_pose(self, msg: PoseStamped) -> None:
+        pose = VehicleState.from_pose(*pose_of(msg))
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         with self._lock:
-            self._latest = VehicleState.from_pose(*pose_of(msg))
+            previous, previous_stamp = self._latest, self._latest_stamp
+            dt = stamp - previous_stamp
+            if previous is not None and dt > 0:
+                velocity = tuple((a - b) / dt for a, b in zip(pose.position, previous.position))
+                yaw_rate = wrap_delta(pose.yaw_deg - previous.yaw_deg) / dt
+                pose = replace(pose, velocity=velocity, yaw_rate_deg_s=yaw_rate)
+            self._latest, self._latest_stamp = pose, stamp
             self._latest_at = time.monotonic()
+
+    def readiness(self) -> str | None:
+        with self._lock:
+            latest, age = self._latest, time.monotonic() - self._latest_at
+        if latest is None:
+            return "no pose from the simulated vehicle yet"
+        return f"pose is {age:.1f} s old" if age >= POSE_STALE_S else None
 
     def state(self) -> VehicleState:
         deadline = time.monotonic() + self._connect_timeout_s
@@ -107,10 +127,13 @@ class RosSimVehicle(Vehicle):
         self._go(now.position, deg, abs(wrap_delta(deg - now.yaw_deg)) / YAW_RATE_DEG_S, "set_yaw")
 
     def hold(self) -> None:
+        if (reason := self.readiness()) is not None:
+            raise SkillError(reason)
         with self._lock:
             latest = self._latest
-        if latest is not None:
-            self._setpoints.publish(pose_message(*latest.pose))
+        if not latest.airborne:
+            raise SkillError("the vehicle is on the ground: nothing to hold")
+        self._setpoints.publish(pose_message(*latest.pose))
 
     def _go(self, position: tuple[float, float, float], yaw_deg: float, expected_s: float, what: str) -> None:
         setpoint = pose_message(*position, yaw_deg)
@@ -122,12 +145,8 @@ class RosSimVehicle(Vehicle):
                 self._setpoints.publish(setpoint)
                 last_sent[0] = time.monotonic()
 
-        try:
-            self._wait_for_pose(self._tolerance, position, yaw_deg, expected_s + self._margin_s, what,
-                                repeat_setpoint)
-        except ProgramAborted:
-            self.hold()
-            raise
+        self._wait_for_pose(self._tolerance, position, yaw_deg, expected_s + self._margin_s, what,
+                            repeat_setpoint)
 
     def _trigger(self, client, what: str) -> None:
         deadline = time.monotonic() + self._connect_timeout_s

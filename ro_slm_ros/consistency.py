@@ -1,0 +1,431 @@
+"""Instruction–plan consistency: does the dry-run plan fly what the instruction states explicitly?
+
+No model is involved. ``check(instruction, plan)`` reads these statements from the text:
+
+* distances with a unit, in digits or words ("12 m", "five metres", "2.5 meters", "one and a half
+  metres", "a four-metre box"), and a bare number right after a direction word ("forward eight");
+* relative turns: a turn verb with an angle ("turn right 90", "rotate 45 degrees", "yaw left
+  four-five"), "turn around", "a quarter turn", "a half turn";
+* slopes: "30 degrees below the horizontal", "an angle of 30 degrees from the horizontal axis";
+* absolute headings: "face east", "the nose points south-west", "heading 090", "bearing 300";
+* absolute heights: "climb to 15 m", "an altitude of 6 m", "18 m altitude";
+* shapes with a side: "a 5 m square", "a triangle with 7 m sides", "four legs of 5 metres";
+* repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
+* the number of steps, in instructions that have no shape, repetition or return in them.
+
+It finds a statement accounted for when the plan has, respectively: a move whose length, horizontal
+length, or world or body component is that distance (a bare number may also be a turn); a turn of
+that size either way; a move at that slope; a pose at that heading or height (the start counts);
+as many moves of the side as the shape has legs; as many moves or turns of that size as the count.
+Outside shapes and reordered text ("before", "after", "first"), a distance stated twice needs two moves;
+without shapes, repetitions or returns, the plan has no more moves than stated distances and no more
+turns than stated turns.
+
+It never claims more than it can see. A number it cannot tie to a statement ("10 by 5 metres", "three
+climbs in all"), a repetition whose antecedent may be a shape ("fly the same box again"), or an
+instruction it cannot read gives no finding. It does not check directions, order or frames: a move
+of the right length the wrong way is accounted for.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from typing import Iterable
+
+from .contract import GROUND_Z_M, transition, wrap_delta
+from .preflight import MOVE_EPSILON_M, TURN_EPSILON_DEG
+
+Pose = tuple[float, float, float, float]
+
+DISTANCE_TOLERANCE_M = 0.15
+DISTANCE_TOLERANCE_FRACTION = 0.03
+TURN_TOLERANCE_DEG = 2.0
+SLOPE_TOLERANCE_DEG = 2.0
+HEADING_TOLERANCE_DEG = 3.0
+HEIGHT_TOLERANCE_M = 0.3
+
+_DIGITS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7,
+           "eight": 8, "nine": 9, "niner": 9}
+_TEENS = {"ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15,
+          "sixteen": 16, "seventeen": 17, "eighteen": 18, "nineteen": 19}
+_TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70,
+         "eighty": 80, "ninety": 90}
+_COUNTS = {"twice": 2, "thrice": 3}
+_COMPASS = {"north": 0.0, "north-east": 45.0, "east": 90.0, "south-east": 135.0, "south": 180.0,
+            "south-west": 225.0, "west": 270.0, "north-west": 315.0}
+
+_NUM = r"\d+(?:\.\d+)?"
+_DIST = rf"({_NUM}) m\b"
+_POINT = (r"(north[- ]?east|north[- ]?west|south[- ]?east|south[- ]?west|north|south|east|west)"
+          # "east-west line", "the east fence": a compass word naming a thing, not a heading.
+          r"(?![- ](?:north|south|east|west)\b|[- ]?(?:fence|wall|side|edge|line|axis|corner|bank|"
+          r"face|end|row|gate|field|boundary|leg|lane|panel|window|door)\b)")
+# "rotated 90 degrees relative to the travel", "a square rotated by 45 degrees" describe, not command.
+_TURN_VERB = r"\b(?:turn|turns|turning|rotate|rotates|rotating|yaw|yaws|yawing|pan|swing|sweep|spin)\b"
+_DIRECTION = (r"\b(?:forward|forwards|ahead|back|backward|backwards|up|down|left|right|north|south|east|"
+              r"west|climb|rise|descend|drop|advance|sink|lower)")
+_SHAPES = {"square": 4, "box": 4, "triangle": 3}
+# Words after which "do it again" may refer to a whole shape, whose moves the text does not spell out.
+_SHAPE_WORDS = re.compile(r"\b(?:square|box|rectangle|triangle|lap|pattern|loop|orbit|figure|circuit|"
+                          r"shape|route|path|zig)")
+# Words that may name one move twice: "go down 2 m after you've flown east 7 m, and fly east 7 m ...".
+_ORDER_WORDS = re.compile(r"\b(?:before|after|first|finally|last|prior|once|ahead of|in between|until|then the)\b")
+# Words that announce moves or turns the text does not state one by one.
+_UNCOUNTED_WORDS = re.compile(
+    r"\b(?:square|box|rectangle|triangle|shape|figure|zig|lap|pattern|loop|orbit|circuit|repeat|return"
+    r"|retrac|revers|undo|start|began|begin|original|mirror|corner|leg|side|round)"
+    r"|\b(?:again|times|twice|thrice|more|came|same|home|each|every|all|pair|once|both|until|keep|in turn)\b"
+    r"|\bback\b(?!(?: up| off| away)? \d)")  # "back 5 m" is a move, "come back" a return
+_TURN_WORDS = re.compile(r"\b(?:turn|rotate|yaw|face|facing|faces|point|points|pointing|pan|swing|sweep|spin"
+                         r"|heading|bearing|look|nose|orient)")
+
+
+@dataclass(frozen=True)
+class Finding:
+    kind: str  # distance, turn, slope, heading, height, shape, repetition, steps
+    message: str
+
+    def __str__(self) -> str:
+        return self.message
+
+
+@dataclass(frozen=True)
+class _Motion:
+    before: Pose
+    after: Pose
+    counted: bool = True  # take-off and landing are not what a stated number describes
+
+    @property
+    def delta(self) -> list[float]:
+        return transition(self.before, self.after)
+
+    @property
+    def moves(self) -> bool:
+        return math.hypot(*self.delta[:3]) > MOVE_EPSILON_M
+
+    @property
+    def turn(self) -> float:
+        return abs(self.delta[3])
+
+    @property
+    def lengths(self) -> list[float]:
+        """Length, horizontal length, world components (x, y, z) and body components (forward, right)."""
+        dx, dy, dz, _ = self.delta
+        yaw = math.radians(self.before[3])
+        forward = dx * math.cos(yaw) + dy * math.sin(yaw)
+        right = -dx * math.sin(yaw) + dy * math.cos(yaw)
+        return [math.hypot(dx, dy, dz), math.hypot(dx, dy), abs(dx), abs(dy), abs(dz), abs(forward), abs(right)]
+
+    @property
+    def slope(self) -> float:
+        dx, dy, dz, _ = self.delta
+        return math.degrees(math.atan2(abs(dz), math.hypot(dx, dy)))
+
+
+@dataclass
+class _Statements:
+    """What one step of the instruction states."""
+    distances: list[float] = field(default_factory=list)
+    bare: list[float] = field(default_factory=list)  # a move length or a turn
+    turns: list[float] = field(default_factory=list)
+    slopes: list[float] = field(default_factory=list)
+    headings: list[float] = field(default_factory=list)
+    heights: list[float] = field(default_factory=list)
+    unread_numbers: int = 0  # "three right": perhaps a move
+    unread_angles: int = 0  # "then right 45 degrees": perhaps a turn
+
+    def counted(self) -> list[tuple[str, float]]:
+        """The sizes a repetition multiplies, each once."""
+        sizes = [("move", d) for d in self.distances] + [("turn", a) for a in self.turns]
+        return sorted(set(sizes + [("move or turn", b) for b in self.bare]))
+
+
+@dataclass(frozen=True)
+class _Step:
+    text: str
+    said: _Statements
+
+
+def check(instruction: str, plan) -> list[Finding]:
+    """Findings where the plan (``preflight.Plan``) does not account for what the instruction states."""
+    motions = [_Motion(c.before, c.after, c.name not in ("takeoff", "land")) for c in plan.calls if c.moved]
+    poses = [plan.start.pose] + [c.after for c in plan.calls]
+    return _check(instruction, motions, poses)
+
+
+def check_actions(instruction: str, actions: Iterable[Iterable[float]],
+                  start: Pose = (0.0, 0.0, -10.0, 0.0)) -> list[Finding]:
+    """The same check on ``[dx, dy, dz, dyaw]`` transitions flown from ``start``."""
+    motions, pose = [], tuple(start)
+    for dx, dy, dz, dyaw in actions:
+        after = (pose[0] + dx, pose[1] + dy, pose[2] + dz, (pose[3] + dyaw) % 360.0)
+        motions.append(_Motion(pose, after))
+        pose = after
+    return _check(instruction, motions, [tuple(start)] + [m.after for m in motions])
+
+
+def summary(findings: list[Finding]) -> str:
+    if not findings:
+        return "the plan accounts for everything the instruction states that the check can read"
+    return f"{len(findings)} finding{'s' if len(findings) > 1 else ''}: " + "; ".join(map(str, findings))
+
+
+def _check(instruction: str, motions: list[_Motion], poses: list[Pose]) -> list[Finding]:
+    text = _normalize(instruction)
+    sentences = [[_Step(step, _read_step(step)) for step in _steps(sentence)] for sentence in _sentences(text)]
+    steps = [step.said for sentence in sentences for step in sentence]
+    moves = [m for m in motions if m.moves]
+    turns = [m for m in motions if m.turn > TURN_EPSILON_DEG]
+    findings: list[Finding] = []
+
+    def fits_move(d: float, m: _Motion) -> bool:
+        return any(_close(d, length) for length in m.lengths)
+
+    def fits_turn(angle: float, m: _Motion) -> bool:
+        return abs(m.turn - abs(wrap_delta(angle))) <= TURN_TOLERANCE_DEG
+
+    def lengths_flown() -> str:
+        return ", ".join(f"{math.hypot(*m.delta[:3]):.3g} m" for m in moves) or "none"
+
+    for said in steps:
+        for d in said.distances:
+            if not any(fits_move(d, m) for m in moves):
+                findings.append(Finding("distance", f"the instruction states {d:g} m, but no move in the plan is "
+                                                    f"{d:g} m long or has a {d:g} m part (moves: {lengths_flown()})"))
+        for b in said.bare:
+            if not any(fits_move(b, m) for m in moves) and not any(fits_turn(b, m) for m in turns):
+                findings.append(Finding("distance", f"the instruction states {b:g} (no unit), but the plan has "
+                                                    f"no move of {b:g} m and no turn of {b:g} degrees"))
+        for a in said.turns:
+            if abs(wrap_delta(a)) > TURN_EPSILON_DEG and not any(fits_turn(a, m) for m in turns):
+                flown = ", ".join(f"{m.turn:.3g}" for m in turns) or "none"
+                findings.append(Finding("turn", f"the instruction says to turn {a:g} degrees, but the plan never "
+                                                f"turns by {abs(wrap_delta(a)):g} degrees (turns: {flown})"))
+        for s in said.slopes:
+            if not any(abs(m.slope - s) <= SLOPE_TOLERANCE_DEG for m in moves):
+                findings.append(Finding("slope", f"the instruction states a slope of {s:g} degrees, but no move "
+                                                 f"in the plan climbs or descends at {s:g} degrees"))
+        for h in said.headings:
+            if not any(abs(wrap_delta(p[3] - h)) <= HEADING_TOLERANCE_DEG for p in poses):
+                findings.append(Finding("heading", f"the instruction names heading {h:g} degrees, but the plan "
+                                                   f"never faces it (it ends at {poses[-1][3]:.0f} degrees)"))
+        for h in said.heights:
+            if not any(abs(GROUND_Z_M - p[2] - h) <= HEIGHT_TOLERANCE_M for p in poses):
+                findings.append(Finding("height", f"the instruction says to be {h:g} m above home, but the plan "
+                                                  f"never is (it ends at {GROUND_Z_M - poses[-1][2]:.3g} m)"))
+
+    if not _SHAPE_WORDS.search(text) and not _ORDER_WORDS.search(text):
+        # Outside shapes, whose sides the text states again leg by leg, each stated distance is its own move.
+        sizes = [x for said in steps for x in said.distances + said.bare]
+        for d in sorted(set(sizes)):
+            stated = sum(_close(d, x) for x in sizes)
+            flown = sum(_parts(d, m) for m in moves) + sum(fits_turn(d, m) for m in turns)
+            if 1 < stated > flown:
+                findings.append(Finding("distance", f"the instruction states a distance of {d:g} {stated} times, "
+                                                    f"but the plan has {flown} move{'s' if flown != 1 else ''} "
+                                                    f"of {d:g} m"))
+
+    for side, legs, shape in _shapes(text):
+        flown = sum(fits_move(side, m) for m in moves)
+        if flown < legs:
+            findings.append(Finding("shape", f"the instruction asks for a {shape} with {side:g} m sides, but the "
+                                             f"plan has {flown} move{'s' if flown != 1 else ''} of {side:g} m, "
+                                             f"fewer than its {legs} sides"))
+
+    for (kind, size), (times, phrase) in sorted(_repetitions(sentences).items()):
+        flown = sum((kind != "turn" and fits_move(size, m)) or (kind != "move" and fits_turn(size, m))
+                    for m in motions)
+        if flown < times:
+            unit = {"move": " m", "turn": " degrees", "move or turn": ""}[kind]
+            findings.append(Finding("repetition", f"the instruction says '{phrase}' for {size:g}{unit}, so at "
+                                                  f"least {times} {kind}s of that size, but the plan has {flown}"))
+
+    if not _UNCOUNTED_WORDS.search(text) and not re.search(rf"\b\d+ {_NUM} m\b", text):
+        stated = sum(len(s.distances) + len(s.bare) + len(s.heights) + s.unread_numbers for s in steps)
+        counted = [m for m in moves if m.counted]
+        if stated and len(counted) > stated:
+            findings.append(Finding("steps", f"the instruction states {stated} distance{'s' if stated > 1 else ''} "
+                                             f"and no repetition, but the plan has {len(counted)} moves"))
+        # Each step asks for at most one turn per turn it states, or one if it only has a turn word.
+        turn_words = sum(max(len(s.said.turns) + len(s.said.headings) + len(s.said.bare) + s.said.unread_angles,
+                             len(_TURN_WORDS.findall(s.text)) > 0) for sentence in sentences for s in sentence)
+        if len(turns) > turn_words:
+            findings.append(Finding("steps", f"the instruction asks for at most {turn_words} turn"
+                                             f"{'s' if turn_words != 1 else ''}, but the plan has {len(turns)}"))
+    return findings
+
+
+def _parts(d: float, m: _Motion) -> int:
+    """How many stated distances of ``d`` one move can account for: one per matching axis ("3 m north and
+    3 m east in one move"), or one for its length."""
+    length, horizontal, *world = m.lengths[:5]
+    body = m.lengths[5:]
+    return max(sum(_close(d, x) for x in world), sum(_close(d, x) for x in body), int(_close(d, length)),
+               int(_close(d, horizontal)))
+
+
+def _close(stated: float, flown: float) -> bool:
+    return abs(stated - flown) <= max(DISTANCE_TOLERANCE_M, DISTANCE_TOLERANCE_FRACTION * stated)
+
+
+def _normalize(instruction: str) -> str:
+    """Lower case, numbers in digits, "m" for every metre and "deg" for every degree."""
+    t = instruction.lower().replace("°", " degrees").replace("º", " degrees")
+    t = re.sub("[\u2010-\u2015]", "-", t).replace("\u2019", "'")
+    t = re.sub(r"\b(north|south) (east|west)\b", r"\1-\2", t)
+    t = re.sub(r"\b(north|south)(east|west)\b", r"\1-\2", t)
+    digit = "|".join(_DIGITS)
+    # Radio style: "one-two metres" is 12, "zero-niner-zero" is 090.
+    t = re.sub(rf"\b(?:{digit})(?:-(?:{digit}))+\b",
+               lambda m: "".join(str(_DIGITS[w]) for w in m.group(0).split("-")), t)
+    t = re.sub(r"\b(?:a|one) hundred\b", "100", t)
+    t = re.sub(rf"\b({'|'.join(_TENS)})(?:[- ]({'|'.join(w for w in _DIGITS if w not in ('zero', 'niner'))}))?\b",
+               lambda m: str(_TENS[m.group(1)] + (_DIGITS[m.group(2)] if m.group(2) else 0)), t)
+    # "one" is a number only before a unit: "the right one", "in one go" are not.
+    t = re.sub(r"\bone(?= (?:metres?|meters?|m|degrees?|and a half)\b)", "1", t)
+    words = "|".join(w for w in {**_DIGITS, **_TEENS} if w != "one")
+    t = re.sub(rf"\b({words})\b", lambda m: str({**_DIGITS, **_TEENS}[m.group(1)]), t)
+    t = re.sub(r"\ba (?:metres?|meters?) and a half\b", "1.5 m", t)
+    t = re.sub(r"\bhalf a (?:metre|meter)\b", "0.5 m", t)
+    t = re.sub(r"\b(\d+) and a half\b", lambda m: f"{int(m.group(1)) + 0.5:g}", t)
+    t = re.sub(r"(\d)[\s-]*(?:metres|meters|metre|meter|m)\b", r"\1 m", t)
+    return re.sub(r"(\d)[\s-]*degrees?\b", r"\1 deg", t)
+
+
+def _sentences(text: str) -> list[str]:
+    return [s for s in re.split(r"[.!?]+(?!\d)", text) if s.strip()]
+
+
+def _steps(sentence: str) -> list[str]:
+    """Clauses; a step that ends in a colon keeps it, for "three times: north 4 m, up 2 m"."""
+    parts = re.split(r"(:)|[,;()/]|\bthen\b|\band\b|\bbut\b|\bbefore\b|\bafter\b|\bwhile\b", sentence)
+    steps: list[str] = []
+    for part in parts:
+        if part == ":" and steps:
+            steps[-1] += ":"
+        elif part and part.strip():
+            steps.append(part.strip())
+    return steps
+
+
+def _take(pattern: str, text: str, found: list[float], group: int = 1) -> str:
+    """Append each match's number to ``found`` and blank the match out of ``text``."""
+    for match in reversed(list(re.finditer(pattern, text))):
+        found.insert(0, float(match.group(group)))
+        text = text[:match.start()] + "#" * (match.end() - match.start()) + text[match.end():]
+    return text
+
+
+def _read_step(step: str) -> _Statements:
+    said = _Statements()
+    s = re.sub(rf"{_NUM} m for every {_NUM} m|every {_NUM} m", " ", step)  # a ratio, not a length
+    s = re.sub(rf"\b(?:within|than|least|most|beyond) {_NUM} m", " ", s)  # a bound, not a move
+    s = _take(rf"\b(?:climb|climbs|climbing|rise|ascend|descend|drop|lower|sink)\s+to\s+{_DIST}", s, said.heights)
+    s = _take(rf"\b(?:altitude|height) of {_DIST}", s, said.heights)
+    s = _take(rf"{_DIST} (?:altitude|above (?:the )?(?:ground|home))", s, said.heights)
+    s = _take(rf"({_NUM}) deg(?: angle)?(?: (?:up|down|upward|downward))? (?:above|below|from|up from|down from)"
+              r" (?:the )?(?:horizontal|horizon|level)", s, said.slopes)
+    headings: list[float] = []
+    s = _take(rf"\b(?:heading|bearing)\s+(?:of\s+|to\s+|round\s+to\s+)?({_NUM})\b(?! m)", s, headings)
+    s = _take(rf"\b(?:face|faces|facing)\s+({_NUM}) deg", s, headings)
+    s = _take(rf"{_TURN_VERB}\s+(?:[a-z]+\s+){{0,2}}?to\s+({_NUM}) deg", s, headings)
+    said.headings += [h % 360.0 for h in headings]
+    for pattern in (rf"(?<!\ba )(?<!\bthe )\b(?:face|faces|facing|faced|point|points|pointing|pointed|look|looking"
+                    rf"|looks|nose)\s+(?:(?:toward|towards|to|at|on|due|the|local|its|nose|held|kept|fixed"
+                    rf"|round|back|again|heading)\s+){{0,3}}{_POINT}",
+                    rf"\b(?:to|on|holding|hold|held|keep|keeping)\s+(?:a\s+|the\s+)?heading\s+(?:of\s+)?{_POINT}",
+                    rf"\bheading\s+(?:round\s+to|held|fixed|kept)\s+(?:on\s+)?{_POINT}",
+                    rf"\b(?:swing|swings|bring|turn|turns|rotate|yaw)\s+(?:[a-z']+\s+){{0,3}}?(?:round|around|back)"
+                    rf"\s+to\s+(?:the\s+)?{_POINT}"):
+        for match in re.finditer(pattern, s):
+            said.headings.append(_COMPASS[match.group(1).replace(" ", "-")])
+        s = re.sub(pattern, lambda m: "#" * len(m.group(0)), s)
+    s = _take(rf"{_TURN_VERB}((?:\s+(?!to\b|heading\b|bearing\b|track\b)[a-z']+){{0,4}}?)\s+({_NUM})\b(?! m)",
+              s, said.turns, group=2)
+    said.turns += [180.0] * len(re.findall(r"\bturn(?:ing|s)? (?:a)?round\b|\bhalf turn\b", s))
+    said.turns += [90.0] * len(re.findall(r"\bquarter turn\b", s))
+    s = _take(_DIST, s, said.distances)
+    s = _take(rf"{_DIRECTION}\s+(?:(?:off|up|down|over|by|another|more|further)\s+)?({_NUM})\b(?! m| deg)", s,
+              said.bare)
+    said.unread_angles = len(re.findall(rf"{_NUM} deg", s))
+    said.unread_numbers = len(re.findall(_NUM, s)) - said.unread_angles
+    return said
+
+
+def _shapes(text: str) -> list[tuple[float, int, str]]:
+    names = "|".join(_SHAPES)
+    found = []
+    # Only an equilateral triangle has all sides the stated length.
+    text = re.sub(r"\b(?:right|isosceles|right-angled)[- ]triangle", "right-angled", text)
+    for pattern in (rf"(?<!sides of a )(?<!sides of the ){_DIST}(?:[- ](?:sided?|wide|per[- ]side|a side))?"
+                    rf"[- ]({names})",
+                    rf"\b({names})s?\s+(?:with|of)\s+{_DIST}",
+                    rf"\b({names})[,:]\s+{_DIST} (?:sides|per side|a side)"):
+        for match in re.finditer(pattern, text):
+            side, shape = (match.group(1), match.group(2)) if match.group(1)[0].isdigit() else match.group(2, 1)
+            found.append((float(side), _SHAPES[shape], shape))
+    for match in re.finditer(rf"\b(\d+) (?:legs|sides) of {_DIST}", text):
+        found.append((float(match.group(2)), int(match.group(1)), "path"))
+    return sorted(set(found))
+
+
+_REPEAT = re.compile(r"\b(?:(?P<count>\d+)(?P<more> more)? times|(?P<word>twice|thrice)(?P<word_more> more)?)\b"
+                     r"|\b(?P<again>again)\b|\b(?P<repeat>repeat)\b")
+# A pronoun right before the count ("do that twice", "the same again", "repeat that hop three times") points
+# at the steps before it; one further off ("do the same four moves again") names what the check cannot resolve.
+_ANAPHOR = re.compile(r"\b(?:that|this|it|same|pair|like)\b")
+_ANAPHOR_AT_END = re.compile(r"\b(?:that|this|it|same|the pair)(?:\s+(?:hop|step|move|climb|drop))?\s*$")
+_FILLER = re.compile(r"^(?:\s|\b(?:and|then|now|so|or|but)\b)*$")
+
+
+def _repetitions(sentences: list[list[_Step]]) -> dict[tuple[str, float], tuple[int, str]]:
+    """(kind, size) -> (the fewest moves or turns of that size the text asks for, the phrase that says so)."""
+    needs: dict[tuple[str, float], tuple[int, str]] = {}
+
+    def need(key: tuple[str, float], times: int, phrase: str) -> None:
+        if times > needs.get(key, (0, ""))[0]:
+            needs[key] = (times, phrase)
+
+    for index, sentence in enumerate(sentences):
+        for number, step in enumerate(sentence):
+            for match in _REPEAT.finditer(step.text):
+                if match["repeat"] and re.search(r"\b\d+ (?:more )?times\b|\btwice\b|\bthrice\b", step.text):
+                    continue  # "repeat ... three times": the count says how often
+                count = int(match["count"]) if match["count"] else _COUNTS.get(match["word"] or "", 2)
+                times = count + 1 if match["more"] or match["word_more"] else count
+                for key in _scope(sentences, index, number, match):
+                    need(key, times, match.group(0))
+            # "five 2-metre climbs"
+            for match in re.finditer(rf"\b(\d+) ({_NUM}) m\b", step.text):
+                if 2 <= int(match.group(1)) <= 10:
+                    need(("move", float(match.group(2))), int(match.group(1)), match.group(0))
+    return needs
+
+
+def _scope(sentences: list[list[_Step]], index: int, number: int, match: re.Match) -> list[tuple[str, float]]:
+    """The sizes a repetition phrase multiplies, or none where its antecedent is not certain."""
+    sentence = sentences[index]
+    text = sentence[number].text
+    before, after = text[:match.start()], text[match.end():]
+    if text.endswith(":"):
+        return sorted({key for step in sentence[number + 1:] for key in step.said.counted()})
+    if match["repeat"]:
+        if not re.fullmatch(r"\s*(?:that|this|it)?\s*", after):
+            return []  # "repeat the descent": an antecedent by name
+    elif _ANAPHOR.search(before) and not _ANAPHOR_AT_END.search(before):
+        return []
+    if match["repeat"] or _ANAPHOR_AT_END.search(before):
+        # "do it again" after a shape may mean the shape, whose moves are not spelled out.
+        earlier = [step.text for s in sentences[:index] for step in s] + [s.text for s in sentence[:number]]
+        if _SHAPE_WORDS.search(" ".join(earlier + [before])):
+            return []
+        scope = {key for step in sentence[:number] for key in step.said.counted()}
+        if not scope and index > 0:
+            scope = {key for step in sentences[index - 1] for key in step.said.counted()}
+        return sorted(scope)
+    own = _read_step(before).counted()
+    if own or not _FILLER.match(before):
+        return own
+    earlier = sentence[:number] or (sentences[index - 1] if index > 0 else [])
+    return next((step.said.counted() for step in reversed(earlier) if step.said.counted()), [])

@@ -1,0 +1,102 @@
+"""Onboard self-correction: draw programs until one passes pre-flight and agrees with the instruction.
+
+The first program is the model's greedy one. When pre-flight rejects it or the consistency check
+(``consistency.check``) has findings, up to ``max_candidates`` more are sampled (temperature
+``temperature``, seeds ``seed + 1``, ``seed + 2``, ...) within ``budget_s``. Among the candidates
+that pass pre-flight with no finding, the action sequence that most of them share is chosen (the
+earliest such candidate on a tie); ``agreement`` is the share of those candidates that fly it.
+With no such candidate there is no choice, and the findings and rejections say why.
+"""
+from __future__ import annotations
+
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Callable
+
+from .consistency import Finding, check
+from .mission import Rejected
+from .preflight import Plan
+
+if TYPE_CHECKING:  # model.py reads config, which reads CorrectionSettings from here
+    from .model import CodeModel, Generation
+
+# Actions that agree to this many decimals (0.1 m, 0.1 deg) count as the same flight.
+AGREEMENT_DECIMALS = 1
+
+
+@dataclass(frozen=True)
+class CorrectionSettings:
+    max_candidates: int = 0  # programs drawn after a first one that fails; 0 is single pass
+    budget_s: float = 15.0
+    temperature: float = 0.7
+    seed: int = 0
+
+
+@dataclass
+class Candidate:
+    generation: Generation
+    plan: Plan | None
+    rejection: str | None
+    findings: list[Finding] = field(default_factory=list)
+
+    @property
+    def clean(self) -> bool:
+        return self.plan is not None and not self.findings
+
+    def flight_key(self) -> tuple:
+        return tuple(tuple(round(v, AGREEMENT_DECIMALS) for v in action) for action in self.plan.actions)
+
+
+@dataclass
+class Choice:
+    candidates: list[Candidate]
+    chosen: Candidate | None
+    agreement: float
+
+    @property
+    def findings(self) -> list[str]:
+        """The chosen candidate's findings, or, with no choice, every candidate's problems."""
+        if self.chosen is not None:
+            return [f.message for f in self.chosen.findings]
+        problems = []
+        for number, candidate in enumerate(self.candidates, start=1):
+            reasons = [candidate.rejection] if candidate.rejection else [f.message for f in candidate.findings]
+            problems += [f"candidate {number}: {reason}" for reason in reasons]
+        return problems
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"candidates": len(self.candidates), "findings": self.findings,
+                "agreement": round(self.agreement, 3)}
+
+
+def rehearse(instruction: str, generation: Generation, preflight: Callable[[str], Plan]) -> Candidate:
+    try:
+        plan = preflight(generation.code)
+    except Rejected as err:
+        return Candidate(generation, None, str(err))
+    return Candidate(generation, plan, None, check(instruction, plan))
+
+
+def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
+           settings: CorrectionSettings, first: Generation | None = None) -> Choice:
+    """Candidates for ``instruction`` and the one to fly, if any. ``first`` is a greedy program
+    already generated; otherwise the model writes it."""
+    started = time.monotonic()
+    candidates = [rehearse(instruction, first or model.generate(instruction), preflight)]
+    if settings.max_candidates == 0:
+        only = candidates[0]
+        return Choice(candidates, only if only.plan is not None else None, 1.0 if only.plan is not None else 0.0)
+    if not candidates[0].clean:
+        for number in range(1, settings.max_candidates + 1):
+            if time.monotonic() - started >= settings.budget_s:
+                break
+            generation = model.generate(instruction, temperature=settings.temperature, seed=settings.seed + number)
+            candidates.append(rehearse(instruction, generation, preflight))
+    clean = [candidate for candidate in candidates if candidate.clean]
+    if not clean:
+        return Choice(candidates, None, 0.0)
+    votes = Counter(candidate.flight_key() for candidate in clean)
+    best = max(votes.values())
+    chosen = next(candidate for candidate in clean if votes[candidate.flight_key()] == best)
+    return Choice(candidates, chosen, best / len(clean))

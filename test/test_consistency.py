@@ -1,0 +1,186 @@
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from ro_slm_ros.consistency import Finding, _normalize, check, check_actions, summary
+from ro_slm_ros.contract import body_to_world
+from ro_slm_ros.preflight import dry_run
+from ro_slm_ros.vehicles import VehicleState
+
+ROOT = Path(__file__).resolve().parent.parent
+START = VehicleState.from_pose(0.0, 0.0, -10.0, 0.0)
+SUITES = {name: ROOT / "suites" / f"{name}.jsonl"
+          for name in ("basic", "advanced", "basic_real_world", "advanced_real_world", "dev")}
+SUITES["operator_dev"] = ROOT.parent / "shared" / "devset" / "operator_dev.jsonl"
+
+
+def tasks(name):
+    path = SUITES[name]
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()] if path.is_file() else []
+
+
+def plan_of(source):
+    return dry_run(source, START)
+
+
+@pytest.mark.parametrize("name", list(SUITES))
+def test_no_finding_on_any_reference_program(name):
+    if not SUITES[name].is_file():
+        pytest.skip(f"{SUITES[name]} is not there")
+    alarms = []
+    for task in tasks(name):
+        findings = check(task["instruction"], plan_of(task["reference"]))
+        for sequence in task.get("alternatives") or []:
+            findings += check_actions(task["instruction"], sequence)
+        if findings:
+            alarms.append(f"{task['id']}: {summary(findings)}")
+    assert not alarms, "\n".join(alarms)
+
+
+def _body(actions):
+    """World transitions as (forward, right, dz, dyaw) at the heading each one starts from."""
+    yaw, steps = 0.0, []
+    for dx, dy, dz, dyaw in actions:
+        r = math.radians(yaw)
+        steps.append((round(dx * math.cos(r) + dy * math.sin(r), 2), round(-dx * math.sin(r) + dy * math.cos(r), 2),
+                      round(dz, 2), round(dyaw, 2)))
+        yaw = (yaw + dyaw) % 360.0
+    return steps
+
+
+def _world(steps):
+    yaw, actions = 0.0, []
+    for forward, right, dz, dyaw in steps:
+        dx, dy, _ = body_to_world((forward, right, 0.0), yaw)
+        actions.append([dx, dy, dz, dyaw])
+        yaw = (yaw + dyaw) % 360.0
+    return actions
+
+
+def planted_faults(actions):
+    """(kind, faulty actions): each step dropped, each doubled, each move's length scaled, and each
+    immediately repeated block of steps (compared in the body frame) flown once instead of twice."""
+    for i, action in enumerate(actions):
+        yield "dropped step", actions[:i] + actions[i + 1:]
+        yield "doubled step", actions[:i + 1] + actions[i:]
+        if math.hypot(*action[:3]) > 0.05:
+            for factor in (0.5, 1.5):
+                yield "wrong distance", actions[:i] + [[v * factor for v in action[:3]] + [action[3]]] + actions[i + 1:]
+    steps, seen = _body(actions), set()
+    for period in range(1, len(steps) // 2 + 1):
+        for first in range(len(steps) - 2 * period + 1):
+            if steps[first:first + period] == steps[first + period:first + 2 * period]:
+                fewer = tuple(steps[:first + period] + steps[first + 2 * period:])
+                if fewer not in seen:
+                    seen.add(fewer)
+                    yield "missing repetition", _world(list(fewer))
+
+
+def _same(a, b):
+    return len(a) == len(b) and all(abs(x - y) < 0.05 for u, v in zip(a, b) for x, y in zip(u, v))
+
+
+@pytest.fixture(scope="module")
+def catch_rates():
+    """kind -> (caught, planted) over every reference of every suite, and over the four benchmark suites."""
+    rates = {}
+    for name in SUITES:
+        for task in tasks(name):
+            accepted = [task["expected"]] + (task.get("alternatives") or [])
+            for kind, faulty in planted_faults(plan_of(task["reference"]).actions):
+                if any(_same(faulty, sequence) for sequence in accepted):
+                    continue
+                caught = bool(check_actions(task["instruction"], faulty))
+                for key in [kind, (name, kind)]:
+                    hits, total = rates.get(key, (0, 0))
+                    rates[key] = (hits + caught, total + 1)
+    return rates
+
+
+# Floors a little under the rates measured when the check was written (all suites, dev suite included):
+# dropped step 40%, doubled step 23%, wrong distance 42%, missing repetition 29%. Squares and other shapes,
+# whose legs repeat the same size, hide most faults: the basic suites' one- and two-step tasks show the
+# check's reach without them.
+@pytest.mark.parametrize("kind, floor", [("dropped step", 0.35), ("doubled step", 0.20), ("wrong distance", 0.38),
+                                         ("missing repetition", 0.25)])
+def test_planted_faults_are_caught(catch_rates, kind, floor):
+    hits, total = catch_rates[kind]
+    per_suite = {name: catch_rates.get((name, kind)) for name in SUITES if (name, kind) in catch_rates}
+    print(f"{kind}: {hits}/{total} = {hits / total:.0%}; " +
+          ", ".join(f"{name} {h}/{n}" for name, (h, n) in per_suite.items()))
+    assert hits / total >= floor
+
+
+@pytest.mark.parametrize("name", ["basic", "basic_real_world"])
+def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(catch_rates, name):
+    for kind in ("dropped step", "wrong distance"):
+        hits, total = catch_rates[(name, kind)]
+        assert hits >= total - 1, f"{name} {kind}: {hits}/{total}"
+
+
+@pytest.mark.parametrize("instruction, program, kind", [
+    ("Fly 8 m north.", "aw.fly_to([6, 0, -10])", "distance"),
+    ("Strafe right 5 m, three times.", "aw.fly_to([0, 5, -10])", "repetition"),
+    ("Turn 90 degrees twice.", "aw.set_yaw(90)", "repetition"),
+    ("Climb to 15 m.", "aw.fly_to([0, 0, -12])", "height"),
+    ("Face west, then fly forward 4 m.", "aw.set_yaw(90)\naw.fly_to([0, 4, -10])", "heading"),
+    ("Turn right 45 degrees.", "aw.set_yaw(90)", "turn"),
+    ("Descend at 30 degrees below the horizontal for 10 m.", "aw.fly_to([7.07, 0, -2.93])", "slope"),
+    ("Fly a square with 5 m sides, heading held.",
+     "aw.fly_to([5, 0, -10])\naw.fly_to([5, 5, -10])\naw.fly_to([0, 5, -10])", "shape"),
+    ("Fly 5 m east, then 5 m north.", "aw.fly_to([0, 5, -10])", "distance"),
+    ("Rotate 180 degrees, then fly 4 m forward.", "aw.set_yaw(180)\naw.set_yaw(0)\naw.set_yaw(180)\n"
+                                                 "aw.fly_to([-4, 0, -10])", "steps"),
+    ("Forward eight.", "aw.fly_to([6, 0, -10])", "distance"),
+])
+def test_specific_faults_are_caught(instruction, program, kind):
+    findings = check(instruction, plan_of(program))
+    assert kind in {f.kind for f in findings}, summary(findings)
+    assert all(isinstance(f, Finding) and f.message for f in findings)
+
+
+@pytest.mark.parametrize("instruction, program", [
+    ("Fly 8 m north.", "aw.fly_to([8, 0, -10])"),
+    ("Strafe right 5 m, three times.", "for i in range(3):\n    p = aw.get_drone_position()\n"
+                                       "    aw.fly_to([p[0], p[1] + 5, p[2]])"),
+    ("Turn 90 degrees twice.", "aw.set_yaw(90)\naw.set_yaw(180)"),
+    ("Climb to 15 m.", "aw.fly_to([0, 0, -15])"),
+    ("Face west, then fly forward 4 m.", "aw.set_yaw(270)\naw.fly_to([0, -4, -10])"),
+    ("Climb one and a half metres, then go forward twelve.", "aw.fly_to([0, 0, -11.5])\naw.fly_to([12, 0, -11.5])"),
+    ("Heading zero-niner-zero. Forward one-two metres.", "aw.set_yaw(90)\naw.fly_to([0, 12, -10])"),
+    ("In one move, go to the point 3 m north and 3 m east.", "aw.fly_to([3, 3, -10])"),
+])
+def test_the_right_plan_has_no_finding(instruction, program):
+    assert check(instruction, plan_of(program)) == []
+
+
+@pytest.mark.parametrize("instruction", [
+    "Do the thing we talked about.",  # nothing it can read
+    "Fly over to the tower and have a look.",
+    "Fly the same box again.",  # a repetition whose antecedent is a shape
+    "Rise 3 metres for every 4 metres forward.",  # a ratio, not a length
+])
+def test_what_it_cannot_read_gives_no_finding(instruction):
+    assert check(instruction, plan_of("aw.fly_to([1, 2, -12])")) == []
+
+
+def test_numbers_in_words_and_digits_read_the_same():
+    assert _normalize("five metres, 2.5 meters, twenty-five m, a hundred metres") == "5 m, 2.5 m, 25 m, 100 m"
+    assert _normalize("one and a half metres, a metre and a half, half a metre") == "1.5 m, 1.5 m, 0.5 m"
+    assert _normalize("turn 30° then forty-five degrees") == "turn 30 deg then 45 deg"
+    assert _normalize("the right one, in one go") == "the right one, in one go"
+
+
+def test_summary_says_how_many_and_what():
+    assert "accounts for everything" in summary([])
+    text = summary([Finding("distance", "a"), Finding("turn", "b")])
+    assert text.startswith("2 findings") and "a; b" in text
+
+
+def test_a_plan_from_start_pose_and_actions_reads_the_same_as_a_dry_run():
+    instruction = "Turn right 90, then fly forward 6 metres."
+    plan = plan_of("aw.set_yaw(90)\naw.fly_to([0, 6, -10])")
+    assert check(instruction, plan) == check_actions(instruction, plan.actions) == []
+    assert check_actions(instruction, [[0, 0, 0, 90], [0, 4, 0, 0]], start=(5.0, 5.0, -8.0, 0.0))
