@@ -1,4 +1,4 @@
-.PHONY: setup demo test
+.PHONY: setup demo test model
 
 VENV := .venv
 
@@ -13,3 +13,9 @@ demo: setup
 
 test: setup
 	$(VENV)/bin/python -m pytest -q test
+
+# The shipped adapter from this commit's code: synthesis, the SFT stages and export (docs/recipe.md).
+# Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
+RECIPE_OUT ?= runs/recipe
+model: setup
+	$(VENV)/bin/roslm recipe config/recipe.yaml --out $(RECIPE_OUT)

@@ -50,7 +50,9 @@ setup(
     extras_require={
         # llama_cpp.server: the local OpenAI-compatible endpoint that the tests talk to.
         "test": ["pytest", "hypothesis", "fastapi", "uvicorn", "sse-starlette", "starlette-context", "pydantic-settings"],
-        "train": ["torch==2.13.0", "transformers==5.27.0", "peft==0.22.0", "gguf", "sentencepiece", "safetensors"],
+        # trl: SFTTrainer and GRPOTrainer (it brings datasets and accelerate); accelerate launch runs them on GPUs.
+        "train": ["torch==2.13.0", "transformers==5.27.0", "peft==0.22.0", "trl==1.20.0", "accelerate", "datasets",
+                  "gguf", "sentencepiece", "safetensors"],
     },
     zip_safe=True,
     maintainer="ro_slm_ros maintainers",

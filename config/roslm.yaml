@@ -19,7 +19,7 @@
     # sampling seed
     model.seed: 0
     # self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight
-    model.max_candidates: 0
+    model.max_candidates: 2
     # self-correction: seconds after which no further program is drawn
     model.correction_budget_s: 15.0
     # self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...)

@@ -1,4 +1,4 @@
-# roslm train grpo: GRPO from the SFT adapter with the execution reward (CPU, 2 threads).
+# roslm train grpo: GRPO from the SFT adapter with the execution reward, through TRL's GRPOTrainer (CPU, 2 threads).
 # Sized to the session: sampling runs in fp32 through transformers, the slow part on this CPU.
 adapter: runs/sft/adapter
 dataset: data/synth
@@ -15,7 +15,7 @@ reward: execution          # execution (simulator, deterministic) or judge (LLM 
 judge_base_url: ""         # for reward: judge (or OPENAI_BASE_URL)
 judge_model: default
 judge_api_key: ""
-bf16: true
+precision: auto          # bf16 autocast only where the hardware has bf16; fp32 on this AVX2 CPU
 threads: 2
 checkpoint_every: 5
 seed: 0

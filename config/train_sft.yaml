@@ -1,5 +1,9 @@
-# roslm train sft: LoRA SFT of SmolLM2-135M-Instruct on the synthesised dataset (CPU, 2 threads).
-# Sized from a measured ~250-430 training tokens/s: 5,600 pairs of ~240 tokens is about one hour.
+# roslm train sft: LoRA SFT of SmolLM2-135M-Instruct on the synthesised dataset, through TRL's SFTTrainer.
+# The base config of the recipe's stages (config/recipe.yaml). Every setting and its meaning:
+# roslm train sft --print-config. On GPUs: accelerate launch (docs/recipe.md).
+# As written (5,600 pairs) it was about an hour on an earlier CPU with bf16 (~250-430 training
+# tokens/s); on this 2-core AVX2 CPU in fp32 a step of 16 pairs took about 240 s, so 350 steps is
+# about a day here: the recipe trains far fewer pairs.
 dataset: data/synth
 out: runs/sft
 base: ""                  # empty: the shipped base (models/default.yaml)
@@ -15,7 +19,7 @@ batch_size: 16
 max_length: 512
 max_train_examples: 5600
 val_examples: 200
-bf16: true
+precision: auto          # bf16 autocast only where the hardware has bf16; fp32 on this AVX2 CPU
 threads: 2
 checkpoint_every: 25
 seed: 0

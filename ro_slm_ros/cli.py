@@ -6,8 +6,6 @@ import json
 import sys
 from pathlib import Path
 
-import yaml
-
 from . import config
 
 SAMPLE_INSTRUCTION = "Turn to face the local east, then fly 4 meters left in the drone's body frame."
@@ -111,20 +109,18 @@ def evaluate(args: argparse.Namespace) -> int:
 
 def synth(args: argparse.Namespace) -> int:
     from .synthesis.run import SynthConfig, base_tokenizer, synthesize
-    from .training.common import base_gguf
+    from .training.common import base_gguf, parse_overrides
 
-    synth_config = SynthConfig.load(args.config)
-    if args.keep_comments:
-        synth_config.keep_comments = True
-    if args.plans:
-        synth_config.plans = args.plans
+    try:
+        synth_config = SynthConfig.load(args.config, parse_overrides(args.set))
+    except (ValueError, TypeError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     teacher = None
     if args.teacher_url:
         from .evaluation.sources import ChatEndpoint
         from .synthesis.teacher import Teacher
         teacher = Teacher(ChatEndpoint.from_env(args.teacher_url, args.teacher_model, args.teacher_api_key))
-        if args.teacher_batches is not None:
-            synth_config.teacher_batches = args.teacher_batches
     tokenizer = base_tokenizer(base_gguf(""))
     stats = synthesize(synth_config, args.out, args.seed, tokenizer, teacher)
     print(f"train {stats['pairs']['train']} pairs, val {stats['pairs']['val']} pairs from {stats['plans']} plans; "
@@ -138,17 +134,36 @@ def synth(args: argparse.Namespace) -> int:
 
 
 def train(args: argparse.Namespace) -> int:
-    from .training.common import load_config
+    from .training.common import config_help, load_config, parse_overrides
 
-    overrides = dict(item.split("=", 1) for item in args.set or [])
-    overrides = {key: yaml.safe_load(value) for key, value in overrides.items()}
     if args.stage == "sft":
-        from .training.sft import SFTConfig, train as run
-        adapter = run(load_config(SFTConfig, args.config, overrides))
+        from .training.sft import SFTConfig as Settings, train as run
     else:
-        from .training.grpo import GRPOConfig, train as run
-        adapter = run(load_config(GRPOConfig, args.config, overrides))
-    print(f"adapter saved to {adapter}")
+        from .training.grpo import GRPOConfig as Settings, train as run
+    try:
+        settings = load_config(Settings, args.config, parse_overrides(args.set))
+    except (ValueError, TypeError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    if args.print_config:
+        print(config_help(settings), end="")
+        return 0
+    print(f"adapter saved to {run(settings)}")
+    return 0
+
+
+def recipe(args: argparse.Namespace) -> int:
+    from .training import recipe as recipes
+
+    try:
+        if args.dry_run:
+            print(recipes.describe(args.recipe))
+            return 0
+        manifest = recipes.run(args.recipe, args.out)
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.out / 'recipe.json'}" + (f" and {manifest['export']['adapter']}" if manifest["export"] else ""))
     return 0
 
 
@@ -217,19 +232,29 @@ def build_parser() -> argparse.ArgumentParser:
     synth_cmd.add_argument("--out", type=Path, required=True)
     synth_cmd.add_argument("--config", type=Path, help="synthesis YAML (default: built-in settings, see config/synth.yaml)")
     synth_cmd.add_argument("--seed", type=int, default=0)
-    synth_cmd.add_argument("--plans", type=int, help="number of distinct plans (overrides the config)")
-    synth_cmd.add_argument("--keep-comments", action="store_true", help="keep code comments (ablation)")
+    synth_cmd.add_argument("--set", action="append", metavar="KEY=VALUE",
+                           help="override one config value after the YAML file (plans=40, keep_comments=true, "
+                                "sampler.distance_m=[2,12]); unknown keys are an error")
     synth_cmd.add_argument("--teacher-url", help="OpenAI-compatible endpoint of an LLM teacher (optional)")
     synth_cmd.add_argument("--teacher-model", help="model name at the teacher endpoint")
     synth_cmd.add_argument("--teacher-api-key")
-    synth_cmd.add_argument("--teacher-batches", type=int, help="teacher F1 requests (overrides the config)")
     synth_cmd.set_defaults(run=synth)
 
     train_cmd = commands.add_parser("train", help="fine-tune: LoRA SFT, then GRPO")
     train_cmd.add_argument("stage", choices=("sft", "grpo"))
     train_cmd.add_argument("--config", type=Path, help="YAML config (config/train_sft.yaml, config/train_grpo.yaml)")
-    train_cmd.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one config value")
+    train_cmd.add_argument("--set", action="append", metavar="KEY=VALUE",
+                           help="override one config value (after the YAML file; unknown keys are an error)")
+    train_cmd.add_argument("--print-config", action="store_true",
+                           help="print the resolved config with each setting's help, and exit")
     train_cmd.set_defaults(run=train)
+
+    recipe_cmd = commands.add_parser("recipe", help="the whole curriculum: synthesis, SFT stages, export (resumable)")
+    recipe_cmd.add_argument("recipe", type=Path, help="recipe YAML (config/recipe.yaml)")
+    recipe_cmd.add_argument("--out", type=Path, default=Path("runs/recipe"),
+                            help="folder for the datasets, stages, export and recipe.json (default: runs/recipe)")
+    recipe_cmd.add_argument("--dry-run", action="store_true", help="print the stages and exit")
+    recipe_cmd.set_defaults(run=recipe)
 
     export_cmd = commands.add_parser("export", help="LoRA -> GGUF adapter (and optionally a merged GGUF), checked")
     export_cmd.add_argument("--adapter", type=Path, action="append", required=True,

@@ -55,7 +55,8 @@ _COUNTS = {"twice": 2, "thrice": 3}
 _COMPASS = {"north": 0.0, "north-east": 45.0, "east": 90.0, "south-east": 135.0, "south": 180.0,
             "south-west": 225.0, "west": 270.0, "north-west": 315.0}
 
-_NUM = r"\d+(?:\.\d+)?"
+# At most six digits each side of the point: a longer number is not a distance anyone states.
+_NUM = r"(?<![\d.])\d{1,6}(?:\.\d{1,6})?(?!\.?\d)"
 _DIST = rf"({_NUM}) m\b"
 _POINT = (r"(north[- ]?east|north[- ]?west|south[- ]?east|south[- ]?west|north|south|east|west)"
           # "east-west line", "the east fence": a compass word naming a thing, not a heading.
@@ -172,6 +173,13 @@ def summary(findings: list[Finding]) -> str:
 
 
 def _check(instruction: str, motions: list[_Motion], poses: list[Pose]) -> list[Finding]:
+    try:
+        return _findings(instruction, motions, poses)
+    except (ArithmeticError, ValueError):  # a statement it cannot compute is one it cannot read
+        return []
+
+
+def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> list[Finding]:
     text = _normalize(instruction)
     sentences = [[_Step(step, _read_step(step)) for step in _steps(sentence)] for sentence in _sentences(text)]
     steps = [step.said for sentence in sentences for step in sentence]

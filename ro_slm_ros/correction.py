@@ -27,7 +27,9 @@ AGREEMENT_DECIMALS = 1
 
 @dataclass(frozen=True)
 class CorrectionSettings:
-    max_candidates: int = 0  # programs drawn after a first one that fails; 0 is single pass
+    # Programs drawn after a first one that fails; 0 is single pass. 2 was chosen on the dev suite:
+    # more candidates fixed nothing more (docs/results.md, "Self-correction").
+    max_candidates: int = 2
     budget_s: float = 15.0
     temperature: float = 0.7
     seed: int = 0
@@ -93,6 +95,11 @@ def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
                 break
             generation = model.generate(instruction, temperature=settings.temperature, seed=settings.seed + number)
             candidates.append(rehearse(instruction, generation, preflight))
+    return select(candidates)
+
+
+def select(candidates: list[Candidate]) -> Choice:
+    """The clean candidate whose flight most clean candidates share (the earliest on a tie)."""
     clean = [candidate for candidate in candidates if candidate.clean]
     if not clean:
         return Choice(candidates, None, 0.0)

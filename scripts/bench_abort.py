@@ -5,42 +5,28 @@
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import time
 
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
 from std_msgs.msg import Empty, String
 
-from ro_slm_ros.node import RoslmNode
-from ro_slm_ros.sim_vehicle_node import SimVehicleNode
+from ro_slm_ros.composition import LocalGraph
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--trials", type=int, default=5)
     args = parser.parse_args()
-    rclpy.init()
-    executor = SingleThreadedExecutor()
-    sim = SimVehicleNode()
-    node = RoslmNode(parameter_overrides=[Parameter("audit_log", value="")])
-    client = rclpy.create_node("roslm_abort_bench")
     statuses: list[tuple[float, dict]] = []
-    client.create_subscription(String, "roslm/status", lambda m: statuses.append((time.monotonic(), json.loads(m.data))), 50)
-    programs = client.create_publisher(String, "roslm/program", 10)
-    aborts = client.create_publisher(Empty, "roslm/abort", 10)
-    for each in (sim, node, client):
-        executor.add_node(each)
+    graph = LocalGraph({"audit_log": ""}, on_status=lambda status: statuses.append((time.monotonic(), status)))
+    sim, programs, aborts = graph.sim, graph.programs, graph.aborts
 
     def spin_until(condition, timeout_s):
         deadline = time.monotonic() + timeout_s
         while not condition() and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.005)
+            graph.executor.spin_once(timeout_sec=0.005)
         return condition()
 
-    spin_until(lambda: programs.get_subscription_count() > 0 and node._vehicle._latest is not None, 10)
     to_status, to_stop = [], []
     for trial in range(args.trials):
         statuses.clear()
@@ -53,7 +39,7 @@ def main() -> None:
         # (the simulator steps every 20 ms, so single samples can repeat while it still moves).
         last_change, previous = sent, sim.state().position[0]
         while time.monotonic() - last_change < 0.5 or not any(s["state"] == "aborted" for _, s in statuses):
-            executor.spin_once(timeout_sec=0.005)
+            graph.executor.spin_once(timeout_sec=0.005)
             now = sim.state().position[0]
             if abs(now - previous) > 1e-9:
                 last_change, previous = time.monotonic(), now
@@ -64,9 +50,7 @@ def main() -> None:
     print(f"trials: {args.trials}")
     print(f"abort -> 'aborted' status: median {1000 * statistics.median(to_status):.0f} ms, max {1000 * max(to_status):.0f} ms")
     print(f"abort -> vehicle stopped:  median {1000 * statistics.median(to_stop):.0f} ms, max {1000 * max(to_stop):.0f} ms")
-    for each in (client, node, sim):
-        each.destroy_node()
-    rclpy.try_shutdown()
+    graph.close()
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ from ro_slm_ros.jobs import TERMINAL_STATES, JobQueue
 from ro_slm_ros.mission import MissionRunner, Rejected
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
-FUZZ = settings(max_examples=300, deadline=None, derandomize=True,
+FUZZ = settings(max_examples=300, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 LIMITS = ExecutionLimits(max_wall_time_s=0.5)
 # The interpreter checks time every few hundred operations; 2x the budget is the bound it must keep.
@@ -97,7 +97,8 @@ class Sink:
         self.statuses = []
 
 
-@settings(max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=200, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(messages, min_size=1, max_size=5))
 def test_every_instruction_message_gets_exactly_one_terminal_status(batch):
     sink = Sink()
@@ -122,3 +123,20 @@ def test_every_instruction_message_gets_exactly_one_terminal_status(batch):
     assert len({s["id"] for s in terminal}) == len(batch)
     for status in sink.statuses:
         json.dumps(status, ensure_ascii=False).encode("utf-8")
+
+
+instruction_words = st.sampled_from(
+    "fly turn climb m metres degrees twice three times again north east square 5 10 2.5 0 -3 . , to by "
+    "then before after first finally face heading altitude 30 below horizontal half quarter one-two "
+    "1111111111111111111111111111 9e999".split())
+
+
+@settings(max_examples=300, deadline=None, derandomize=True, database=None)
+@given(st.one_of(st.text(max_size=400), st.lists(instruction_words, max_size=80).map(" ".join)))
+def test_the_consistency_check_reads_any_instruction_without_raising(instruction):
+    from ro_slm_ros.consistency import check
+    from ro_slm_ros.preflight import dry_run
+
+    plan = dry_run("aw.fly_to([5, 0, -10])\naw.set_yaw(90)", BENCHMARK_START)
+    findings = check(instruction, plan)
+    assert all(finding.message for finding in findings)

@@ -200,7 +200,7 @@ def test_unknown_setting_is_an_error(tmp_path):
 
 def test_cli_writes_the_dataset_with_base_tokenizer_counts(tmp_path, capsys):
     with pytest.raises(SystemExit) as exit_info:
-        main(["synth", "--out", str(tmp_path / "d"), "--plans", "40", "--seed", "2"])
+        main(["synth", "--out", str(tmp_path / "d"), "--set", "plans=40", "--seed", "2"])
     assert exit_info.value.code == 0
     stats = json.loads((tmp_path / "d" / "stats.json").read_text())
     assert stats["plans"] == 40 and stats["tokens"]["train"]["instruction"]["mean"] > 5

@@ -1,16 +1,26 @@
-"""Training mechanics on the real base model: SFT with resume, GRPO, GGUF export, the rewards."""
+"""Training on TRL: SFT smoke test, resume, configs, the recipe, GRPO, GGUF export, the rewards.
+
+Most tests train a tiny random Llama (two layers, hidden size 16) that uses the shipped base's
+tokenizer, so a step takes about a second here; the export test trains one step of the real base,
+because llama.cpp must run the exported adapter on it.
+"""
 import json
+import shutil
+from pathlib import Path
 
 import pytest
+import yaml
 
 from ro_slm_ros.evaluation.sources import ChatEndpoint
 from ro_slm_ros.synthesis.run import SynthConfig, synthesize
-from ro_slm_ros.training.common import load_config
-from ro_slm_ros.training.rewards import PARTIAL_CREDIT, JudgeReward, execution_reward
+from ro_slm_ros.training.common import config_help, load_config, parse_overrides
+from ro_slm_ros.training.rewards import PARTIAL_CREDIT, REWARDS, JudgeReward, execution_reward, make_reward
 
 PLAN = [[0, 0, 0, 90], [0, 4, 0, 0]]
 RIGHT = ("import math\naw.set_yaw(aw.get_yaw() + 90)\nx, y, z = aw.get_drone_position()\n"
          "yaw = math.radians(aw.get_yaw())\naw.fly_to([x + 4 * math.cos(yaw), y + 4 * math.sin(yaw), z])\n")
+TINY_RUN = {"max_length": 384, "batch_size": 2, "val_examples": 2, "warmup_steps": 0, "checkpoint_every": 2,
+            "rank": 4, "alpha": 8, "precision": "fp32"}
 
 
 def test_execution_reward_full_partial_and_rejected():
@@ -19,6 +29,17 @@ def test_execution_reward_full_partial_and_rejected():
     assert execution_reward(RIGHT + "aw.set_yaw(0)\n", PLAN) == pytest.approx(PARTIAL_CREDIT)  # an extra turn
     assert execution_reward("import os\n", PLAN) == 0.0
     assert execution_reward("aw.fly_up(3)\n", PLAN) == 0.0
+
+
+def test_rewards_are_chosen_by_name_and_take_trl_batches():
+    from ro_slm_ros.training.grpo import GRPOConfig
+
+    reward, judge = make_reward(GRPOConfig(reward="execution"))
+    assert judge is None and set(REWARDS) == {"execution", "judge"}
+    completions = [[{"role": "assistant", "content": RIGHT}], "aw.set_yaw(90)\n"]  # conversational and plain
+    assert reward(completions=completions, plan=[json.dumps(PLAN)] * 2) == pytest.approx([1.0, PARTIAL_CREDIT * 0.5])
+    with pytest.raises(ValueError, match="unknown reward"):
+        make_reward(GRPOConfig(reward="vibes"))
 
 
 def test_judge_reward_over_a_real_endpoint(chat_server):
@@ -31,55 +52,167 @@ def test_judge_reward_over_a_real_endpoint(chat_server):
     assert unreachable("x", RIGHT, RIGHT) == 0.0 and unreachable.failed_calls == 1
 
 
+def test_config_precedence_types_and_unknown_keys(tmp_path):
+    from ro_slm_ros.cli import main
+    from ro_slm_ros.training.sft import SFTConfig
+
+    path = tmp_path / "train.yaml"
+    path.write_text("learning_rate: 5e-4\nbatch_size: 8\nseed: 3\n")  # YAML reads 5e-4 as a string
+    config = load_config(SFTConfig, path, parse_overrides(["batch_size=4", "target_modules=[q_proj, v_proj]"]))
+    assert config.learning_rate == 5e-4 and config.batch_size == 4 and config.seed == 3  # defaults < YAML < --set
+    assert config.target_modules == ["q_proj", "v_proj"] and config.rank == SFTConfig().rank
+    with pytest.raises(ValueError, match="learnig_rate"):
+        load_config(SFTConfig, None, {"learnig_rate": 1e-3})
+    path.write_text("epochs: 1\nlearnig_rate: 0.001\n")
+    with pytest.raises(ValueError, match="learnig_rate"):
+        load_config(SFTConfig, path)
+    with pytest.raises(ValueError, match="batch_size"):
+        load_config(SFTConfig, None, {"batch_size": "many"})
+    with pytest.raises(ValueError, match="KEY=VALUE"):
+        parse_overrides(["batch_size"])
+    assert "# LoRA rank r\nrank: 16" in config_help(SFTConfig())
+    with pytest.raises(SystemExit) as exit_code:
+        main(["train", "sft", "--config", str(path)])
+    assert exit_code.value.code == 2
+    with pytest.raises(SystemExit) as exit_code:
+        main(["train", "grpo", "--set", "steps=3", "--print-config"])
+    assert exit_code.value.code == 0
+
+
 @pytest.fixture(scope="module")
-def tiny_sft(tmp_path_factory):
+def tiny(tmp_path_factory):
+    """A tiny random Llama with the shipped base's tokenizer, and a small synthesised dataset."""
+    import torch
+    from transformers import AutoTokenizer, LlamaConfig, LlamaForCausalLM
+
+    from ro_slm_ros.training.common import hf_base_dir
+
+    root = tmp_path_factory.mktemp("tiny")
+    tokenizer = AutoTokenizer.from_pretrained(hf_base_dir(""))
+    torch.manual_seed(0)
+    config = LlamaConfig(vocab_size=len(tokenizer), hidden_size=16, intermediate_size=32, num_hidden_layers=2,
+                         num_attention_heads=2, num_key_value_heads=1, max_position_embeddings=512,
+                         tie_word_embeddings=True, bos_token_id=tokenizer.bos_token_id,
+                         eos_token_id=tokenizer.eos_token_id, pad_token_id=tokenizer.pad_token_id)
+    LlamaForCausalLM(config).save_pretrained(root / "model")
+    tokenizer.save_pretrained(root / "model")
+    synthesize(SynthConfig(plans=12, wordings_per_plan=1, scenarios_per_plan=0, val_fraction=0.2), root / "data", 0)
+    rows = [json.loads(line) for line in (root / "data" / "train.jsonl").read_text().splitlines()]
+    short = sorted(rows, key=lambda r: len(r["messages"][2]["content"]))[:2]
+    (root / "repeat").mkdir()  # two pairs, eight times over: a loss that must fall
+    (root / "repeat" / "train.jsonl").write_text("".join(json.dumps(r) + "\n" for r in short * 8))
+    (root / "repeat" / "val.jsonl").write_text("".join(json.dumps(r) + "\n" for r in short))
+    return root
+
+
+def param_watch():
+    """A callback that keeps the trainable parameters at the start and at the end (TRL's test_train check)."""
+    from transformers import TrainerCallback
+
+    class Watch(TrainerCallback):
+        before, after = {}, {}
+
+        def on_train_begin(self, args, state, control, model=None, **kwargs):
+            self.before = {n: p.detach().clone() for n, p in model.named_parameters() if p.requires_grad}
+
+        def on_train_end(self, args, state, control, model=None, **kwargs):
+            self.after = {n: p.detach().clone() for n, p in model.named_parameters() if p.requires_grad}
+
+    return Watch()
+
+
+def interrupt(at_step: int, run_name: str = ""):
+    """A callback that stops training with an error at ``at_step`` (of the run whose folder contains
+    ``run_name``), as a killed run would: after the last checkpoint, before this step's."""
+    from transformers import TrainerCallback
+
+    class Stop(TrainerCallback):
+        def on_step_end(self, args, state, control, **kwargs):
+            if run_name in args.output_dir and state.global_step == at_step:
+                raise KeyboardInterrupt(f"interrupted at step {at_step}")
+
+    return Stop()
+
+
+def history_of(run: Path) -> list[dict]:
+    return [json.loads(line) for line in (run / "loss.jsonl").read_text().splitlines()]
+
+
+@pytest.fixture(scope="module")
+def tiny_sft(tiny):
     from ro_slm_ros.training.sft import SFTConfig, train
 
-    root = tmp_path_factory.mktemp("train")
-    synthesize(SynthConfig(plans=20, wordings_per_plan=1, scenarios_per_plan=0, val_fraction=0.2), root / "data", 0)
-    settings = {"dataset": str(root / "data"), "out": str(root / "sft"), "max_train_examples": 8,
-                "batch_size": 4, "epochs": 1.0, "checkpoint_every": 1, "val_examples": 4, "max_length": 384}
-    train(load_config(SFTConfig, None, settings))
-    first = json.loads((root / "sft" / "summary.json").read_text())
-    train(load_config(SFTConfig, None, {**settings, "epochs": 2.0}))  # resumes from the checkpoint
-    second = json.loads((root / "sft" / "summary.json").read_text())
-    return root, first, second
+    watch = param_watch()
+    settings = {**TINY_RUN, "base": str(tiny / "model"), "dataset": str(tiny / "repeat"), "out": str(tiny / "sft"),
+                "learning_rate": 0.05, "min_lr_ratio": 1.0, "epochs": 1.0}
+    train(load_config(SFTConfig, None, settings), [watch])
+    return tiny / "sft", watch
 
 
-def test_sft_trains_checkpoints_and_resumes(tiny_sft):
-    root, first, second = tiny_sft
-    assert first["steps"] == 2 and first["resumed_from_step"] == 0
-    assert second["steps"] == 4 and second["resumed_from_step"] == 2
-    history = [json.loads(line) for line in (root / "sft" / "loss.jsonl").read_text().splitlines()]
-    assert [h["step"] for h in history] == [1, 2, 3, 4]
-    assert (root / "sft" / "loss.png").stat().st_size > 0
-    assert (root / "sft" / "adapter" / "adapter_model.safetensors").is_file()
-    assert second["val_loss"] is not None
+def test_sft_logs_a_falling_loss_and_changes_the_trainable_weights(tiny_sft):
+    run, watch = tiny_sft
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["steps"] == 8 and summary["resumed_from_step"] == 0 and summary["val_loss"] is not None
+    losses = [row["loss"] for row in history_of(run)]
+    assert len(losses) == 8  # logged every step
+    assert sum(losses[-3:]) / 3 < losses[0] - 0.05, losses
+    assert watch.before and watch.before.keys() == watch.after.keys()
+    assert all("lora_" in name for name in watch.before)
+    assert all(not watch.before[n].equal(watch.after[n]) for n in watch.before if "lora_B" in n)
+    assert (run / "loss.png").stat().st_size > 0
 
 
-def test_a_second_sft_stage_starts_from_the_first_stage_adapter(tiny_sft):
+def test_sft_saves_a_peft_adapter_and_the_resolved_config_in_the_run_and_each_checkpoint(tiny_sft):
+    from safetensors.torch import load_file
+
+    run, _ = tiny_sft
+    adapter = run / "adapter"
+    config = json.loads((adapter / "adapter_config.json").read_text())
+    assert config["peft_type"] == "LORA" and config["r"] == 4 and config["lora_alpha"] == 8
+    names = load_file(adapter / "adapter_model.safetensors").keys()
+    assert names and all(".lora_A.weight" in n or ".lora_B.weight" in n for n in names)  # what export reads
+    assert any(n.startswith("base_model.model.model.layers.0.self_attn.q_proj.") for n in names)
+    saved = json.loads((run / "roslm_config.json").read_text())
+    assert saved["kind"] == "SFTConfig" and saved["config"]["learning_rate"] == 0.05
+    checkpoints = sorted((run / "checkpoints").glob("checkpoint-*"))
+    assert checkpoints and all(json.loads((c / "roslm_config.json").read_text()) == saved for c in checkpoints)
+    assert json.loads((run / "config.json").read_text()) == saved["config"]
+
+
+def test_an_interrupted_sft_run_resumes_from_its_checkpoint_and_continues_the_step_count(tiny):
+    from ro_slm_ros.training.sft import SFTConfig, train
+
+    config = load_config(SFTConfig, None, {**TINY_RUN, "base": str(tiny / "model"), "dataset": str(tiny / "data"),
+                                           "out": str(tiny / "resume"), "max_steps": 4})
+    with pytest.raises(KeyboardInterrupt):
+        train(config, [interrupt(at_step=3)])  # checkpoint-2 is on disk, step 3 is lost
+    assert not (tiny / "resume" / "summary.json").exists()
+    train(config)
+    summary = json.loads((tiny / "resume" / "summary.json").read_text())
+    assert summary["resumed_from_step"] == 2 and summary["steps"] == 4
+    assert [row["step"] for row in history_of(tiny / "resume")] == [1, 2, 3, 4]
+
+
+def test_a_later_stage_starts_from_the_earlier_stage_adapter(tiny, tiny_sft):
     import torch
     from safetensors.torch import load_file
 
     from ro_slm_ros.training.sft import SFTConfig, train
 
-    root, _, _ = tiny_sft
-    stage1 = root / "sft" / "adapter"
-    # at learning rate 0 a second stage must hand back exactly the weights it started from
+    stage1 = tiny_sft[0] / "adapter"
+    # at learning rate 0 a later stage must hand back exactly the weights it started from
     stage2 = train(load_config(SFTConfig, None, {
-        "dataset": str(root / "data"), "out": str(root / "stage2"), "init_adapter": str(stage1),
-        "learning_rate": 0.0, "max_train_examples": 4, "batch_size": 4, "val_examples": 0, "max_length": 384}))
+        **TINY_RUN, "base": str(tiny / "model"), "dataset": str(tiny / "data"), "out": str(tiny / "stage2"),
+        "init_adapter": str(stage1), "learning_rate": 0.0, "max_steps": 1, "val_examples": 0, "rank": 8}))
     before = load_file(stage1 / "adapter_model.safetensors")
     after = load_file(stage2 / "adapter_model.safetensors")
     assert before.keys() == after.keys()
     assert any("lora_B" in name and before[name].abs().sum() > 0 for name in before)  # not a fresh LoRA
     assert all(torch.equal(before[name], after[name]) for name in before)
+    assert json.loads((stage2 / "adapter_config.json").read_text())["r"] == 4  # the rank carries over
 
 
-def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tiny_sft, tmp_path):
-    import shutil
-
-    import pytest
+def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tiny, tiny_sft, tmp_path):
     import torch
     from peft import PeftModel
     from safetensors.torch import load_file, save_file
@@ -87,8 +220,7 @@ def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tin
     from ro_slm_ros.training.common import load_base, prompt_ids
     from ro_slm_ros.training.export import average_adapters
 
-    root, _, _ = tiny_sft
-    first = root / "sft" / "adapter"
+    first = tiny_sft[0] / "adapter"
 
     def scaled(factor, name):  # the first adapter with every B times factor: factor times its change
         out = tmp_path / name
@@ -100,8 +232,8 @@ def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tin
         return out
 
     mean = average_adapters([first, scaled(2.0, "double")], [1.0, 3.0], tmp_path / "mean")
-    assert json.loads((mean / "adapter_config.json").read_text())["r"] == 32
-    model, tokenizer = load_base("")
+    assert json.loads((mean / "adapter_config.json").read_text())["r"] == 8
+    model, tokenizer = load_base(str(tiny / "model"))
     ids = torch.tensor([prompt_ids(tokenizer, "Fly 3 meters north, then land.", "compact")])
     model = PeftModel.from_pretrained(model, mean, adapter_name="mean")
     model.load_adapter(scaled(1.75, "expected"), adapter_name="expected")  # 0.25 * 1 + 0.75 * 2
@@ -112,7 +244,7 @@ def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tin
             model.set_adapter(name)
             logits[name] = model(input_ids=ids).logits
     assert torch.allclose(logits["mean"], logits["expected"], atol=1e-4)
-    assert not torch.allclose(logits["mean"], logits["first"], atol=1e-3)
+    assert not torch.allclose(logits["mean"], logits["first"], atol=1e-4)
 
     config = json.loads((first / "adapter_config.json").read_text())
     other_scale = scaled(1.0, "other_scale")
@@ -121,27 +253,106 @@ def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tin
         average_adapters([first, other_scale], [1.0, 1.0], tmp_path / "refused")
 
 
-def test_grpo_runs_from_the_sft_adapter(tiny_sft):
+def test_grpo_runs_from_the_sft_adapter_with_the_execution_reward(tiny, tiny_sft):
     from ro_slm_ros.training.grpo import GRPOConfig, train
 
-    root, _, _ = tiny_sft
-    config = load_config(GRPOConfig, None, {"adapter": str(root / "sft" / "adapter"), "dataset": str(root / "data"),
-                                            "out": str(root / "grpo"), "steps": 2, "group_size": 2,
-                                            "max_new_tokens": 48, "checkpoint_every": 1})
+    config = load_config(GRPOConfig, None, {
+        "base": str(tiny / "model"), "adapter": str(tiny_sft[0] / "adapter"), "dataset": str(tiny / "data"),
+        "out": str(tiny / "grpo"), "steps": 2, "group_size": 2, "max_new_tokens": 8, "checkpoint_every": 1,
+        "precision": "fp32"})
     adapter = train(config)
-    rewards = [json.loads(line) for line in (root / "grpo" / "rewards.jsonl").read_text().splitlines()]
-    assert len(rewards) == 2 and all(0.0 <= r["reward_mean"] <= 1.0 for r in rewards)
+    rewards = [json.loads(line) for line in (tiny / "grpo" / "rewards.jsonl").read_text().splitlines()]
+    assert [r["step"] for r in rewards] == [1, 2] and all(0.0 <= r["reward"] <= 1.0 for r in rewards)
+    assert all("rewards/execution/mean" in r for r in rewards)
     assert (adapter / "adapter_model.safetensors").is_file()
-    assert (root / "grpo" / "rewards.png").is_file()
+    assert (tiny / "grpo" / "rewards.png").is_file()
+    assert json.loads((tiny / "grpo" / "checkpoints" / "checkpoint-2" / "roslm_config.json").read_text())[
+        "kind"] == "GRPOConfig"
 
 
-def test_export_gives_a_gguf_adapter_that_llama_cpp_runs_like_the_hf_model(tiny_sft):
+def write_tiny_recipe(tiny: Path, folder: Path, stage2_lr: float = 0.02) -> Path:
+    folder.mkdir(exist_ok=True)
+    (folder / "synth.yaml").write_text("plans: 10\nwordings_per_plan: 1\nscenarios_per_plan: 0\nval_fraction: 0.2\n")
+    (folder / "train.yaml").write_text(yaml.safe_dump({**TINY_RUN, "max_steps": 2, "checkpoint_every": 1}))
+    recipe = {"base": str(tiny / "model"), "stages": [
+        {"name": "first", "synth": {"config": str(folder / "synth.yaml"), "seed": 0},
+         "train": str(folder / "train.yaml"), "set": {"learning_rate": 0.01}},
+        {"name": "second", "synth": {"config": str(folder / "synth.yaml"), "seed": 1},
+         "train": str(folder / "train.yaml"), "init_from": "first", "set": {"learning_rate": stage2_lr}}]}
+    (folder / "recipe.yaml").write_text(yaml.safe_dump(recipe))
+    return folder / "recipe.yaml"
+
+
+def test_the_recipe_runs_its_stages_resumes_an_interrupted_one_and_skips_finished_ones(tiny, tmp_path, capsys):
+    from ro_slm_ros.training import recipe
+
+    path, out = write_tiny_recipe(tiny, tmp_path / "recipe"), tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):  # stops in the second stage, after its first checkpoint
+        recipe.run(path, out, [interrupt(at_step=2, run_name="second")])
+    assert (out / "first" / "summary.json").is_file() and not (out / "second" / "summary.json").exists()
+    manifest = recipe.run(path, out)
+    log = capsys.readouterr().out
+    assert "first: finished earlier" in log and "second: training" in log
+    first, second = (json.loads((out / n / "summary.json").read_text()) for n in ("first", "second"))
+    assert first["steps"] == 2 and second["steps"] == 2 and second["resumed_from_step"] == 1
+    assert [s["name"] for s in manifest["stages"]] == ["first", "second"]
+    assert manifest["stages"][1]["config"]["init_adapter"] == str(out / "first" / "adapter")
+    for name, dataset in manifest["datasets"].items():
+        stats = json.loads((out / "data" / name / "stats.json").read_text())
+        assert len(dataset["sha256"]["train"]) == 64 and dataset["sha256"] == stats["sha256"]
+    assert manifest["dataset_sha256"] == {n: d["sha256"]["train"] for n, d in manifest["datasets"].items()}
+    assert json.loads((out / "recipe.json").read_text())["commit"] == manifest["commit"]
+
+    stamps = {n: (out / n / "summary.json").stat().st_mtime_ns for n in ("first", "second")}
+    recipe.run(path, out)  # everything finished: nothing is trained again
+    log = capsys.readouterr().out
+    assert "first: finished earlier" in log and "second: finished earlier" in log
+    assert stamps == {n: (out / n / "summary.json").stat().st_mtime_ns for n in ("first", "second")}
+
+    changed = write_tiny_recipe(tiny, tmp_path / "recipe", stage2_lr=0.5)
+    with pytest.raises(ValueError, match="other settings"):
+        recipe.run(changed, out)
+
+
+def test_the_recipe_refuses_a_bad_stage_before_running_anything(tiny, tmp_path):
+    from ro_slm_ros.training import recipe
+
+    path = write_tiny_recipe(tiny, tmp_path / "recipe")
+    raw = yaml.safe_load(path.read_text())
+    raw["stages"][1]["set"]["learnig_rate"] = 0.1
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ValueError, match="learnig_rate"):
+        recipe.run(path, tmp_path / "run")
+    raw["stages"][1]["set"].pop("learnig_rate")
+    raw["stages"][1]["init_from"] = "later"
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ValueError, match="not an earlier stage"):
+        recipe.run(path, tmp_path / "run")
+    raw["stages"][1]["init_from"] = "first"
+    raw["export"] = {"adapters": ["second"]}
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ValueError, match="GGUF base"):  # llama.cpp cannot run an HF-only base
+        recipe.run(path, tmp_path / "run")
+    assert not (tmp_path / "run").exists()
+
+
+def test_the_shipped_recipe_resolves():
+    from ro_slm_ros.training import recipe
+
+    text = recipe.describe(Path(__file__).parent.parent / "config" / "recipe.yaml")
+    assert "export:" in text and text.count(": sft on ") >= 2
+
+
+def test_export_gives_a_gguf_adapter_that_llama_cpp_runs_like_the_hf_model(tmp_path, tiny):
     from ro_slm_ros.training.export import export
+    from ro_slm_ros.training.sft import SFTConfig, train
 
-    root, _, _ = tiny_sft
-    report = export(root / "sft" / "adapter", "", root / "lora.gguf", None,
-                    ["Climb 4 meters, then turn 60 degrees counterclockwise."], "compact")
-    assert (root / "lora.gguf").stat().st_size > 1_000_000
+    adapter = train(load_config(SFTConfig, None, {  # one TRL step on the real base
+        "dataset": str(tiny / "repeat"), "out": str(tmp_path / "sft"), "max_steps": 1, "batch_size": 1,
+        "val_examples": 0, "checkpoint_every": 10, "precision": "fp32"}))
+    report = export(adapter, "", tmp_path / "lora.gguf", None,
+                    ["Climb 4 meters, then turn 60 degrees counterclockwise."], "compact", max_new_tokens=64)
+    assert (tmp_path / "lora.gguf").stat().st_size > 1_000_000
     check = report["check_adapter"]
     assert check["n"] == 1 and check["rows"][0]["gguf"]
     assert check["same_actions"] == 1, check["rows"]

@@ -96,8 +96,21 @@ def _summarise(per_run: list[list[dict]]) -> dict:
         level: {"n": sum(r["level"] == level for r in per_run[0]),
                 **{rule.name: _mean_rates(per_run, rule.name, lambda r, l=level: r["level"] == l) for rule in RULES}}
         for level in levels}
+    summary["by_category"] = by_category(per_run[0])
     summary["tasks"] = per_run[0]
     return summary
+
+
+def by_category(rows: list[dict]) -> dict:
+    """Strict successes per category, for ids of the form ``<suite>-<category>-<number>`` (the dev
+    suites); empty for suites whose ids have no category."""
+    groups: dict[str, list[dict]] = {}
+    for row in rows:
+        parts = row["id"].split("-")
+        if len(parts) >= 3 and parts[-1].isdigit():
+            groups.setdefault("-".join(parts[1:-1]), []).append(row)
+    return {name: {"n": len(group), "strict_successes": sum(r["strict"]["success"] for r in group)}
+            for name, group in groups.items()}
 
 
 def _latency(latencies: list[dict]) -> dict:
@@ -135,6 +148,12 @@ def render_report(results: dict) -> str:
             for level, row in summary["by_level"].items():
                 lines.append(f"| {level} | {row['n']} | {_pct(row['reference']['sr'])} / {_pct(row['reference']['completeness'])} | "
                              f"{_pct(row['strict']['sr'])} / {_pct(row['strict']['completeness'])} |")
+    for name, summary in suites.items():
+        if summary.get("by_category"):
+            lines += ["", f"## {name} by category (strict rule)", "", "| category | n | strict successes |",
+                      "|---|---|---|"]
+            lines += [f"| {category} | {row['n']} | {row['strict_successes']} |"
+                      for category, row in summary["by_category"].items()]
     corrected = results.get("self_correction")
     if corrected:
         lines += ["", "## Self-correction", "",

@@ -10,6 +10,7 @@ import statistics
 from collections import Counter
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import yaml
 from tqdm import tqdm
@@ -49,10 +50,17 @@ class SynthConfig:
     sampler: SamplerConfig = field(default_factory=SamplerConfig)
 
     @staticmethod
-    def load(path: Path | None) -> "SynthConfig":
+    def load(path: Path | None, overrides: dict[str, Any] | None = None) -> "SynthConfig":
+        """Defaults, then the YAML file, then ``overrides`` (``sampler.KEY`` for sampler settings)."""
         raw = yaml.safe_load(Path(path).read_text()) if path else {}
         raw = raw or {}
         sampler_raw = raw.pop("sampler", {}) or {}
+        for key, value in (overrides or {}).items():
+            section, _, name = key.partition(".")
+            if section == "sampler" and name:
+                sampler_raw[name] = value
+            else:
+                raw[key] = value
         if "distance_m" in sampler_raw:
             sampler_raw["distance_m"] = tuple(sampler_raw["distance_m"])
         if "diagonal_angles_deg" in sampler_raw:

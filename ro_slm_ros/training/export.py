@@ -14,10 +14,9 @@ import tarfile
 from pathlib import Path
 
 from ..evaluation.scoring import fly
-from .common import base_gguf, load_base, prompt_ids
+from .common import CACHE, base_gguf, hf_base_dir, load_base, prompt_ids
 
 LLAMA_CPP_VERSION = "0.3.36"
-CACHE = Path(os.environ.get("ROSLM_CACHE", Path.home() / ".cache" / "ro_slm_ros"))
 QUANT_TYPES = {"f16": 1, "q8_0": 7, "q4_k_m": 15}  # llama_ftype values
 
 
@@ -44,33 +43,11 @@ def converter_dir() -> Path:
     return target
 
 
-def save_hf_base(base: str, out: Path) -> Path:
-    """The dequantised base as a plain HF checkpoint: the converters' ``--base``."""
-    from transformers import AutoModelForCausalLM
-
-    if (out / "config.json").is_file():
-        return out
-    model, tokenizer = load_base(base)
-    model_config = model.config
-    if hasattr(model_config, "quantization_config"):
-        del model_config.quantization_config  # GGUF-loaded models refuse save_pretrained otherwise
-    plain = AutoModelForCausalLM.from_config(model_config)
-    plain.load_state_dict(model.state_dict())
-    plain.tie_weights()
-    plain.save_pretrained(out)
-    tokenizer.save_pretrained(out)
-    return out
-
-
 def _run(script: str, *args: str) -> None:
     command = [sys.executable, str(converter_dir() / script), *args]
     result = subprocess.run(command, capture_output=True, text=True)
     if result.returncode != 0:
         raise RuntimeError(f"{script} failed:\n{result.stdout[-2000:]}\n{result.stderr[-4000:]}")
-
-
-def hf_base_dir(base: str) -> Path:
-    return save_hf_base(base, CACHE / "hf" / base_gguf(base).stem)
 
 
 def average_adapters(adapters: list[Path], weights: list[float], out: Path) -> Path:
@@ -162,11 +139,11 @@ def hf_programs(adapter_dir: Path, base: str, instructions: list[str], prompt_st
 
 
 def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, instructions: list[str],
-            prompt_style: str) -> dict:
+            prompt_style: str, max_new_tokens: int = 384) -> dict:
     """Same programs from llama.cpp as the HF ``reference``? Exact text, and same flown actions."""
     from ..model import LlamaCppModel
 
-    model = LlamaCppModel(gguf_model, gguf_lora, prompt_style, temperature=0.0)
+    model = LlamaCppModel(gguf_model, gguf_lora, prompt_style, temperature=0.0, max_tokens=max_new_tokens)
     rows = []
     for instruction, hf_code in zip(instructions, reference):
         gguf_code = model.generate(instruction).code
@@ -178,18 +155,20 @@ def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, inst
 
 
 def export(adapter_dir: Path, base: str, out: Path, merge: str | None, check_instructions: list[str],
-           prompt_style: str, averaged_from: dict | None = None) -> dict:
-    """``averaged_from``: the adapters and weights that ``adapter_dir`` is the mean of, for the report."""
+           prompt_style: str, averaged_from: dict | None = None, max_new_tokens: int = 384) -> dict:
+    """``averaged_from``: the adapters and weights that ``adapter_dir`` is the mean of, for the report.
+    ``max_new_tokens``: the longest program the check generates (both sides stop at the same length)."""
     report: dict = {"adapter": str(export_adapter(adapter_dir, base, out))}
     if averaged_from:
         report["averaged_from"] = averaged_from
-    reference = hf_programs(adapter_dir, base, check_instructions, prompt_style)
-    report["check_adapter"] = compare(reference, base_gguf(base), out, check_instructions, prompt_style)
+    reference = hf_programs(adapter_dir, base, check_instructions, prompt_style, max_new_tokens)
+    report["check_adapter"] = compare(reference, base_gguf(base), out, check_instructions, prompt_style,
+                                      max_new_tokens)
     if merge:
         work = CACHE / "export" / out.stem
         work.mkdir(parents=True, exist_ok=True)
         merged = export_merged(adapter_dir, base, out.with_name(f"{out.stem}-merged-{merge}.gguf"), work, merge)
         report["merged"] = str(merged)
-        report["check_merged"] = compare(reference, merged, None, check_instructions, prompt_style)
+        report["check_merged"] = compare(reference, merged, None, check_instructions, prompt_style, max_new_tokens)
     (out.with_suffix(".export.json")).write_text(json.dumps(report, indent=2) + "\n")
     return report

@@ -1,6 +1,12 @@
-"""GRPO rewards: execution on the kinematic simulator (default) or the paper's LLM judge."""
+"""GRPO rewards: execution on the kinematic simulator (default) or the paper's LLM judge.
+
+``REWARDS`` names the reward functions that ``roslm train grpo`` can use (``reward: NAME``). Each
+maker returns a function in TRL's reward signature, ``f(completions, **columns) -> list[float]``,
+called with the prompt dataset's columns (``plan``, ``instruction``, ``reference``).
+"""
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass, field
 
@@ -52,3 +58,38 @@ class JudgeReward:
             self.rejected.append(text[:200])
             return 0.0
         return float(verdict.group(1))
+
+
+def completion_text(completion) -> str:
+    """A TRL completion: plain text, or a conversational list of messages (the assistant's turn)."""
+    if isinstance(completion, list):
+        return "".join(message.get("content") or "" for message in completion)
+    return completion
+
+
+def _execution(config):
+    def execution(completions, plan, **_) -> list[float]:
+        return [execution_reward(completion_text(c), json.loads(p) if isinstance(p, str) else p)
+                for c, p in zip(completions, plan)]
+
+    return execution, None
+
+
+def _judge(config):
+    judge = JudgeReward(ChatEndpoint.from_env(config.judge_base_url or None, config.judge_model,
+                                              config.judge_api_key or None))
+
+    def llm_judge(completions, instruction, reference, **_) -> list[float]:
+        return [judge(i, r, completion_text(c)) for c, i, r in zip(completions, instruction, reference)]
+
+    return llm_judge, judge
+
+
+REWARDS = {"execution": _execution, "judge": _judge}
+
+
+def make_reward(config):
+    """The reward function that ``config.reward`` names, and the judge (for its counters) or None."""
+    if config.reward not in REWARDS:
+        raise ValueError(f"unknown reward {config.reward!r}: use one of {sorted(REWARDS)}")
+    return REWARDS[config.reward](config)

@@ -1,0 +1,71 @@
+"""How self-correction would have chosen with fewer candidates, from one ``roslm eval --self-correct`` run.
+
+    .venv/bin/python scripts/self_correction_sweep.py RESULTS_DIR/results.json
+
+The run records every candidate program it drew (greedy first, then seeds 1, 2, ...). For each
+k = 0..K this re-runs pre-flight and the consistency check on the first k + 1 of them, applies
+``correction.select`` and scores the chosen program with the strict rule, as if
+``model.max_candidates`` had been k (the time budget aside). It prints, per suite and k: strict
+successes, rejections, single-pass failures fixed or turned into rejections, and single-pass
+successes lost.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from ro_slm_ros.correction import rehearse, select
+from ro_slm_ros.evaluation.run import by_category
+from ro_slm_ros.evaluation.scoring import STRICT, fly, score_flight
+from ro_slm_ros.evaluation.suites import load_suite
+from ro_slm_ros.mission import MissionRunner
+from ro_slm_ros.model import Generation
+from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("results", type=Path)
+    parser.add_argument("--suite", action="append", help="suite file or name (default: those in the results)")
+    args = parser.parse_args()
+    results = json.loads(args.results.read_text())
+    preflight = MissionRunner(SimulatedVehicle(BENCHMARK_START)).preflight
+    for name, summary in results["suites"].items():
+        tasks = {task.id: task for task in load_suite(next((s for s in args.suite or [] if Path(s).stem == name), name))[1]}
+        rows = [row for row in summary["tasks"] if "correction" in row]
+        most = max(len(row["correction"]["candidate_codes"]) for row in rows)
+        print(f"{name}: {len(rows)} tasks")
+        outcomes = {k: {} for k in range(most)}
+        for k in range(most):
+            successes = rejected = fixed_or_refused = lost = 0
+            for row in rows:
+                task = tasks[row["id"]]
+                instruction = task.instruction
+                candidates = [rehearse(instruction, Generation(code, 0, 0, 0.0, 0.0), preflight)
+                              for code in row["correction"]["candidate_codes"][:k + 1]]
+                first = candidates[0]
+                if k == 0:
+                    chosen = first if first.plan is not None else None
+                else:
+                    chosen = first if first.clean else select(candidates).chosen
+                success = chosen is not None and any(
+                    score_flight(fly(chosen.generation.code), [e], STRICT).success
+                    for e in [task.expected] + task.alternatives)
+                single = row["correction"]["first_strict_success"]
+                successes += success
+                rejected += chosen is None
+                fixed_or_refused += (not single) and (success or chosen is None)
+                lost += single and not success
+                outcomes[k][row["id"]] = success
+            print(f"  max_candidates={k}: strict {successes}/{len(rows)}, rejected {rejected}, single-pass failures "
+                  f"fixed or refused {fixed_or_refused}, single-pass successes lost {lost}")
+        categories = by_category([{"id": row_id, "strict": {"success": ok}} for row_id, ok in outcomes[0].items()])
+        if categories:
+            print("  strict successes by category, " + " / ".join(f"max_candidates={k}" for k in outcomes) + ":")
+            for category, row in categories.items():
+                counts = [sum(ok for row_id, ok in outcomes[k].items() if f"-{category}-" in row_id) for k in outcomes]
+                print(f"    {category:12s} n={row['n']:3d}  " + " / ".join(map(str, counts)))
+
+if __name__ == "__main__":
+    main()
