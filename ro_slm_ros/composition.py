@@ -50,12 +50,12 @@ class LocalGraph:
         if self._on_status is not None:
             self._on_status(document)
 
-    def spin_until(self, condition: Callable[[], Any], timeout_s: float) -> bool:
+    def spin_until(self, condition: Callable[[], Any], timeout_s: float, period_s: float = 0.02) -> bool:
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if condition():
                 return True
-            self.executor.spin_once(timeout_sec=0.02)
+            self.executor.spin_once(timeout_sec=period_s)
         return bool(condition())
 
     def states_of(self, job_id: str) -> list[str]:

@@ -81,11 +81,10 @@ def rehearse(instruction: str, generation: Generation, preflight: Callable[[str]
 
 
 def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
-           settings: CorrectionSettings, first: Generation | None = None) -> Choice:
-    """Candidates for ``instruction`` and the one to fly, if any. ``first`` is a greedy program
-    already generated; otherwise the model writes it."""
+           settings: CorrectionSettings) -> Choice:
+    """Candidates for ``instruction`` and the one to fly, if any."""
     started = time.monotonic()
-    candidates = [rehearse(instruction, first or model.generate(instruction), preflight)]
+    candidates = [rehearse(instruction, model.generate(instruction), preflight)]
     if settings.max_candidates == 0:
         only = candidates[0]
         return Choice(candidates, only if only.plan is not None else None, 1.0 if only.plan is not None else 0.0)
@@ -95,10 +94,10 @@ def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
                 break
             generation = model.generate(instruction, temperature=settings.temperature, seed=settings.seed + number)
             candidates.append(rehearse(instruction, generation, preflight))
-    return select(candidates)
+    return _select(candidates)
 
 
-def select(candidates: list[Candidate]) -> Choice:
+def _select(candidates: list[Candidate]) -> Choice:
     """The clean candidate whose flight most clean candidates share (the earliest on a tie)."""
     clean = [candidate for candidate in candidates if candidate.clean]
     if not clean:

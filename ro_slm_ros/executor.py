@@ -171,8 +171,7 @@ def _check_node(node: ast.AST) -> None:
         value = node.value
         if not isinstance(value, (int, float, str, bool, type(None))):
             raise ProgramRejected(f"constant of type {type(value).__name__} is not allowed", node)
-        if isinstance(value, (int, float)) and not isinstance(value, bool) and not (
-                math.isfinite(value) and abs(value) <= _MAX_NUMBER):
+        if _out_of_range(value):
             raise ProgramRejected(f"number out of range (|x| > {_MAX_NUMBER:g})", node)
         if isinstance(value, str):
             if len(value) > MAX_STRING_CHARS:
@@ -304,10 +303,15 @@ def _require_number(value: Any, node: ast.AST | None = None) -> float:
     return value
 
 
+def _out_of_range(value: Any) -> bool:
+    """A number (not a bool) that is not finite or beyond |x| <= _MAX_NUMBER."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and not (
+        math.isfinite(value) and abs(value) <= _MAX_NUMBER)
+
+
 def _bounded(value: Any, node: ast.AST) -> Any:
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        if not math.isfinite(value) or abs(value) > _MAX_NUMBER:
-            raise ProgramError(f"number out of range (|x| > {_MAX_NUMBER:g})", node)
+    if _out_of_range(value):
+        raise ProgramError(f"number out of range (|x| > {_MAX_NUMBER:g})", node)
     return value
 
 
@@ -402,10 +406,13 @@ class Interpreter:
         if compute > self._limits.max_wall_time_s:
             raise ProgramError(f"program ran longer than {self._limits.max_wall_time_s:g} s", node)
 
-    def _operation(self, node: ast.AST) -> None:
-        self._operations += 1
+    def _spend(self, operations: int, node: ast.AST) -> None:
+        self._operations += operations
         if self._operations > self._limits.max_operations:
             raise ProgramError(f"more than {self._limits.max_operations} operations", node)
+
+    def _operation(self, node: ast.AST) -> None:
+        self._spend(1, node)
         if self._operations % _TIME_CHECK_EVERY == 0:
             if self._cancel is not None and self._cancel.is_set():
                 raise ProgramAborted("aborted")
@@ -554,10 +561,7 @@ class Interpreter:
     def _walked(self, value: Any, node: ast.AST) -> None:
         """Count the elements that a comparison, print or format of ``value`` walks."""
         if isinstance(value, (list, tuple)):
-            size = _walk_size(value, MAX_WALKED_ELEMENTS, node)
-            self._operations += size
-            if self._operations > self._limits.max_operations:
-                raise ProgramError(f"more than {self._limits.max_operations} operations", node)
+            self._spend(_walk_size(value, MAX_WALKED_ELEMENTS, node), node)
 
     @staticmethod
     def _capped(text: str, node: ast.AST) -> str:

@@ -134,7 +134,7 @@ class JobQueue:
                                           f"{MAX_INSTRUCTION_MESSAGE_CHARS}")
             return
         given_id, text = self._split_id(data)
-        id_problem = self._id_problem(given_id) if given_id is not None else None
+        id_problem = self._claim_id(given_id) if given_id is not None else None
         job = self._new_job(None if id_problem or given_id is None else str(given_id), "instruction", text)
         if id_problem:
             self._finish(job, "rejected", id_problem)
@@ -161,7 +161,8 @@ class JobQueue:
             return document.get("id"), document["text"]
         return None, data
 
-    def _id_problem(self, given: Any) -> str | None:
+    def _claim_id(self, given: Any) -> str | None:
+        """Reserve ``given`` as a job id; why it cannot be one, or None once it is reserved."""
         if isinstance(given, bool) or not isinstance(given, (str, int)):
             return f"invalid id: must be a string or an integer, got {type(given).__name__}"
         job_id = str(given)

@@ -20,19 +20,12 @@ def main() -> None:
     statuses: list[tuple[float, dict]] = []
     graph = LocalGraph({"audit_log": ""}, on_status=lambda status: statuses.append((time.monotonic(), status)))
     sim, programs, aborts = graph.sim, graph.programs, graph.aborts
-
-    def spin_until(condition, timeout_s):
-        deadline = time.monotonic() + timeout_s
-        while not condition() and time.monotonic() < deadline:
-            graph.executor.spin_once(timeout_sec=0.005)
-        return condition()
-
     to_status, to_stop = [], []
     for trial in range(args.trials):
         statuses.clear()
         x0 = sim.state().position[0]
         programs.publish(String(data=f"aw.fly_to([{x0 + 20 * (1 if trial % 2 == 0 else -1)}, 0, -10])"))
-        spin_until(lambda: abs(sim.state().position[0] - x0) > 2.0, 15)
+        graph.spin_until(lambda: abs(sim.state().position[0] - x0) > 2.0, 15, period_s=0.005)
         sent = time.monotonic()
         aborts.publish(Empty())
         # Stopped: the last moment the position changed, judged over the following half second

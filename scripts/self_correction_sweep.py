@@ -3,9 +3,8 @@
     .venv/bin/python scripts/self_correction_sweep.py RESULTS_DIR/results.json
 
 The run records every candidate program it drew (greedy first, then seeds 1, 2, ...). For each
-k = 0..K this re-runs pre-flight and the consistency check on the first k + 1 of them, applies
-``correction.select`` and scores the chosen program with the strict rule, as if
-``model.max_candidates`` had been k (the time budget aside). It prints, per suite and k: strict
+k = 0..K this replays them through ``correction.choose`` with ``max_candidates`` k (no time
+budget) and scores the chosen program with the strict rule. It prints, per suite and k: strict
 successes, rejections, single-pass failures fixed or turned into rejections, and single-pass
 successes lost.
 """
@@ -13,15 +12,28 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
 
-from ro_slm_ros.correction import rehearse, select
+from ro_slm_ros.correction import CorrectionSettings, choose
 from ro_slm_ros.evaluation.run import by_category
 from ro_slm_ros.evaluation.scoring import STRICT, fly, score_flight
 from ro_slm_ros.evaluation.suites import load_suite
 from ro_slm_ros.mission import MissionRunner
 from ro_slm_ros.model import Generation
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
+
+
+class Replay:
+    """A code model that writes the recorded candidates again, in their order. Past the last one
+    (the recorded run's time budget stopped it) it writes an empty program, which pre-flight
+    refuses: a candidate that was never drawn counts as one that failed."""
+
+    def __init__(self, codes: list[str]):
+        self._codes = iter(codes)
+
+    def generate(self, instruction, temperature=None, seed=None) -> Generation:
+        return Generation(next(self._codes, ""), 0, 0, 0.0, 0.0)
 
 
 def main() -> None:
@@ -41,14 +53,9 @@ def main() -> None:
             successes = rejected = fixed_or_refused = lost = 0
             for row in rows:
                 task = tasks[row["id"]]
-                instruction = task.instruction
-                candidates = [rehearse(instruction, Generation(code, 0, 0, 0.0, 0.0), preflight)
-                              for code in row["correction"]["candidate_codes"][:k + 1]]
-                first = candidates[0]
-                if k == 0:
-                    chosen = first if first.plan is not None else None
-                else:
-                    chosen = first if first.clean else select(candidates).chosen
+                settings = CorrectionSettings(max_candidates=k, budget_s=math.inf)
+                replay = Replay(row["correction"]["candidate_codes"])
+                chosen = choose(task.instruction, replay, preflight, settings).chosen
                 success = chosen is not None and any(
                     score_flight(fly(chosen.generation.code), [e], STRICT).success
                     for e in [task.expected] + task.alternatives)

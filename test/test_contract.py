@@ -1,6 +1,5 @@
 """Everything that names a skill agrees with the one definition in ro_slm_ros.contract."""
 import inspect
-import re
 from pathlib import Path
 
 import pytest

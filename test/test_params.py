@@ -3,7 +3,6 @@ from pathlib import Path
 
 import pytest
 import rclpy
-from rclpy.parameter import Parameter
 
 from ro_slm_ros import config
 from ro_slm_ros.node import RoslmNode

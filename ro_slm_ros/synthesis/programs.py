@@ -21,7 +21,6 @@ import tokenize
 from dataclasses import dataclass
 
 from ..evaluation.scoring import fly
-from ..contract import wrap_heading
 from .tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step, TakeOff,
                     TaskSpec, Turn, square_leg_headings)
 

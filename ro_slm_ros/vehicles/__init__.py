@@ -103,10 +103,10 @@ class Vehicle(abc.ABC):
     def close(self) -> None:
         pass
 
-    def _wait_until(self, reached: Callable[[], bool], timeout_s: float, what: str) -> None:
+    def _wait_until(self, reached: Callable[[], bool], timeout_s: float, what: str, abortable: bool = True) -> None:
         deadline = time.monotonic() + timeout_s
         while not reached():
-            if self.cancel.is_set():
+            if abortable and self.cancel.is_set():
                 raise ProgramAborted(f"aborted during {what}")
             if time.monotonic() > deadline:
                 raise SkillError(f"{what} not reached within {timeout_s:g} s")

@@ -49,7 +49,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink
 
 from ..contract import (FLY_SPEED_M_S, GROUND_Z_M, TAKEOFF_ALTITUDE_M, VERTICAL_SPEED_M_S, YAW_RATE_DEG_S,
                         wrap_delta, wrap_heading)
-from ..errors import ProgramAborted, SkillError
+from ..errors import SkillError
 from . import AIRBORNE_MIN_ALTITUDE_M, POLL_PERIOD_S, Tolerance, Vehicle, VehicleState
 
 log = logging.getLogger(__name__)
@@ -563,16 +563,11 @@ class MavlinkVehicle(Vehicle):
             raise SkillError(reason)
 
     def _await(self, done, session: Session, timeout_s: float, what: str, abortable: bool = True) -> None:
-        deadline = time.monotonic() + timeout_s
-        while True:
+        def reached() -> bool:
             self._same_session(session)
-            if done(session):
-                return
-            if abortable and self.cancel.is_set():
-                raise ProgramAborted(f"aborted during {what}")
-            if time.monotonic() > deadline:
-                raise SkillError(f"{what} not reached within {timeout_s:g} s")
-            self._closed.wait(POLL_PERIOD_S)
+            return done(session)
+
+        self._wait_until(reached, timeout_s, what, abortable)
 
     def _settle(self, session: Session, position, yaw_deg, timeout_s: float, what: str) -> None:
         self._wait_for_pose(self._tolerance, position, yaw_deg, timeout_s, what,
