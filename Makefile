@@ -14,8 +14,9 @@ demo: setup
 test: setup
 	$(VENV)/bin/python -m pytest -q test
 
-# The shipped adapter from this commit's code: synthesis, the SFT stages and export (docs/recipe.md).
+# The shipped adapter from this commit's code: synthesis, one SFT stage continuing the adapter in
+# config/start_adapter/, and export (docs/recipe.md).
 # Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
-RECIPE_OUT ?= runs/recipe
+RECIPE_OUT ?= runs/compositional
 model: setup
-	$(VENV)/bin/roslm recipe config/recipe.yaml --out $(RECIPE_OUT)
+	$(VENV)/bin/roslm recipe config/recipe_compositional.yaml --out $(RECIPE_OUT)

@@ -44,6 +44,7 @@ setup(
         "pyyaml",
         "pymavlink",
         "llama-cpp-python==0.3.36",
+        "gguf",  # the install-time merge of the adapter into the base (ro_slm_ros/merge.py)
         "tqdm",
         "matplotlib",
     ],
@@ -52,7 +53,7 @@ setup(
         "test": ["pytest", "hypothesis", "fastapi", "uvicorn", "sse-starlette", "starlette-context", "pydantic-settings"],
         # trl: SFTTrainer and GRPOTrainer (it brings datasets and accelerate); accelerate launch runs them on GPUs.
         "train": ["torch==2.13.0", "transformers==5.27.0", "peft==0.22.0", "trl==1.20.0", "accelerate", "datasets",
-                  "gguf", "sentencepiece", "safetensors"],
+                  "sentencepiece", "safetensors"],
     },
     zip_safe=True,
     maintainer="ro_slm_ros maintainers",
@@ -63,6 +64,7 @@ setup(
         "console_scripts": [
             "roslm_node = ro_slm_ros.node:main",
             "roslm_sim_vehicle = ro_slm_ros.sim_vehicle_node:main",
+            "roslm_sim_rover = ro_slm_ros.sim_rover_node:main",
             "roslm = ro_slm_ros.cli:main",
         ],
     },

@@ -2,10 +2,14 @@
 # by the node, and an unknown key is an error.
 /**:
   ros__parameters:
+    # the robot: 'drone' (the aw.* skills) or 'rover' (gv.*, a ground vehicle on cmd_vel/odom); it chooses the skills, prompt, pre-flight limits and backends (docs/profiles.md)
+    robot.profile: "drone"
     # GGUF model file; empty means the model that models/default.yaml names
     model.path: ""
     # GGUF LoRA adapter; empty means none, or models/default.yaml's when model.path is empty
     model.lora_path: ""
+    # load the base with the adapter merged into it (Q8_0, built on first use into $ROSLM_CACHE/merged/, by default ~/.cache/ro_slm_ros/merged/), so that no adapter runs at generation time; false applies the adapter at run time
+    model.merge_adapter: true
     # system prompt: 'gsce' (long, for untuned models) or 'compact' (the fine-tuned format); empty means models/default.yaml's
     model.prompt_style: ""
     # CPU threads for llama.cpp
@@ -18,6 +22,8 @@
     model.max_tokens: 384
     # sampling seed
     model.seed: 0
+    # draft this many tokens per step by prompt lookup (n-gram speculative decoding, verified by the model: greedy output is unchanged); 0 is off
+    model.prompt_lookup_tokens: 0
     # self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight
     model.max_candidates: 2
     # self-correction: seconds after which no further program is drawn
@@ -26,8 +32,12 @@
     model.correction_temperature: 0.7
     # share of clean candidates that must agree on the chosen plan before it counts as certain
     model.min_agreement: 0.5
-    # 'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot
+    # 'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot; 'cmd_vel' (robot.profile rover) drives roslm_sim_rover or any rover on vehicle.cmd_vel_topic and vehicle.odom_topic
     vehicle.backend: "sim"
+    # rover: the geometry_msgs/Twist velocity command topic
+    vehicle.cmd_vel_topic: "/cmd_vel"
+    # rover: the nav_msgs/Odometry topic; none for 0.5 s stops the rover
+    vehicle.odom_topic: "/odom"
     # topic and service prefix of the roslm_sim_vehicle node
     vehicle.sim_prefix: "/roslm_sim"
     # pymavlink connection: udp:, udpin:, udpout:, tcp: or a serial device[,baud]
@@ -50,6 +60,12 @@
     safety.geofence_radius_m: 50.0
     # [x_min, x_max, y_min, y_max] in world NED metres, used when safety.geofence is 'box'
     safety.geofence_box: [-50.0, 50.0, -50.0, 50.0]
+    # rover: distance from the odom origin that the path may not exceed
+    safety.rover_geofence_radius_m: 10.0
+    # rover: fastest planned leg, and the cap on every commanded Twist
+    safety.rover_max_speed_m_s: 0.5
+    # rover: fastest planned turn, and the cap on every commanded Twist
+    safety.rover_max_yaw_rate_deg_s: 60.0
     # longest planned path
     safety.max_path_length_m: 300.0
     # most actions (skill calls that move the vehicle) in one program

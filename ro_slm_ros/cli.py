@@ -78,15 +78,18 @@ def demo(args: argparse.Namespace) -> int:
 
 def evaluate(args: argparse.Namespace) -> int:
     from .evaluation.run import evaluate as run_evaluation
-    from .evaluation.sources import ChatEndpoint, GgufSource, OpenAISource, ReferenceSource, SelfCorrectingSource
+    from .chat_endpoint import ChatEndpoint
+    from .evaluation.sources import GgufSource, OpenAISource, ReferenceSource, SelfCorrectingSource
 
     if args.source == "reference":
         source = ReferenceSource()
     elif args.source == "gguf":
         from .model import LlamaCppModel
         params = config.load_params(args.params)
-        if args.model:
-            params["model.path"], params["model.lora_path"] = args.model, args.lora or ""
+        if args.model:  # a model of one's own has no adapter unless --lora names one
+            params["model.path"], params["model.lora_path"] = args.model, ""
+        if args.lora:
+            params["model.lora_path"] = args.lora
         if args.prompt_style:
             params["model.prompt_style"] = args.prompt_style
         params["model.temperature"] = args.temperature
@@ -118,7 +121,7 @@ def synth(args: argparse.Namespace) -> int:
         return 2
     teacher = None
     if args.teacher_url:
-        from .evaluation.sources import ChatEndpoint
+        from .chat_endpoint import ChatEndpoint
         from .synthesis.teacher import Teacher
         teacher = Teacher(ChatEndpoint.from_env(args.teacher_url, args.teacher_model, args.teacher_api_key))
     tokenizer = base_tokenizer(base_gguf(""))

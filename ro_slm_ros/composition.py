@@ -1,4 +1,5 @@
-"""roslm_sim_vehicle, roslm_node and a client on one private rclpy context, in one process.
+"""The profile's simulator (roslm_sim_vehicle or roslm_sim_rover), roslm_node and a client on one
+private rclpy context, in one process.
 
 Used by ``roslm demo``, the tests and the benchmark scripts: the composition that a launch file
 would make, without launch.
@@ -17,7 +18,7 @@ from std_msgs.msg import Empty, String
 from .jobs import TERMINAL_STATES
 from .model import CodeModel
 from .node import INPUT_DEPTH, STATUS_DEPTH, RoslmNode, reliable
-from .sim_vehicle_node import SimVehicleNode
+from .profiles import DRONE, PROFILES
 
 
 class LocalGraph:
@@ -26,7 +27,8 @@ class LocalGraph:
         self.context = rclpy.context.Context()
         rclpy.init(context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
-        self.sim = SimVehicleNode(context=self.context)
+        profile = PROFILES[(overrides or {}).get("robot.profile", DRONE.name)]
+        self.sim = profile.simulator(context=self.context)
         self.node = RoslmNode(model, context=self.context, parameter_overrides=[
             Parameter(name, value=value) for name, value in (overrides or {}).items()])
         self.client = rclpy.create_node("roslm_local_client", context=self.context)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, TypeVar
@@ -15,12 +16,14 @@ import yaml
 
 from .correction import CorrectionSettings
 from .executor import ExecutionLimits
-from .preflight import SafetyLimits
+from .profiles import PROFILES
+from .safety import RoverSafetyLimits, SafetyLimits
 from .vehicles import Tolerance
 
 T = TypeVar("T")
 
 PACKAGE = "ro_slm_ros"
+CACHE = Path(os.environ.get("ROSLM_CACHE", Path.home() / ".cache" / "ro_slm_ros"))
 
 
 @dataclass(frozen=True)
@@ -32,19 +35,24 @@ class ParamSpec:
 
 
 PARAMETERS: tuple[ParamSpec, ...] = (
+    ParamSpec("robot.profile", "drone", "the robot: 'drone' (the aw.* skills) or 'rover' (gv.*, a ground vehicle on cmd_vel/odom); it chooses the skills, prompt, pre-flight limits and backends (docs/profiles.md)", tuple(PROFILES)),
     ParamSpec("model.path", "", "GGUF model file; empty means the model that models/default.yaml names"),
     ParamSpec("model.lora_path", "", "GGUF LoRA adapter; empty means none, or models/default.yaml's when model.path is empty"),
+    ParamSpec("model.merge_adapter", True, "load the base with the adapter merged into it (Q8_0, built on first use into $ROSLM_CACHE/merged/, by default ~/.cache/ro_slm_ros/merged/), so that no adapter runs at generation time; false applies the adapter at run time"),
     ParamSpec("model.prompt_style", "", "system prompt: 'gsce' (long, for untuned models) or 'compact' (the fine-tuned format); empty means models/default.yaml's", ("", "gsce", "compact")),
     ParamSpec("model.n_threads", 2, "CPU threads for llama.cpp"),
     ParamSpec("model.n_ctx", 2048, "context window in tokens"),
     ParamSpec("model.temperature", 0.0, "sampling temperature; 0 is greedy"),
     ParamSpec("model.max_tokens", 384, "most tokens generated per program"),
     ParamSpec("model.seed", 0, "sampling seed"),
+    ParamSpec("model.prompt_lookup_tokens", 0, "draft this many tokens per step by prompt lookup (n-gram speculative decoding, verified by the model: greedy output is unchanged); 0 is off"),
     ParamSpec("model.max_candidates", CorrectionSettings.max_candidates, "self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight"),
     ParamSpec("model.correction_budget_s", CorrectionSettings.budget_s, "self-correction: seconds after which no further program is drawn"),
     ParamSpec("model.correction_temperature", CorrectionSettings.temperature, "self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...)"),
     ParamSpec("model.min_agreement", 0.5, "share of clean candidates that must agree on the chosen plan before it counts as certain"),
-    ParamSpec("vehicle.backend", "sim", "'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot", ("sim", "mavlink")),
+    ParamSpec("vehicle.backend", "sim", "'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot; 'cmd_vel' (robot.profile rover) drives roslm_sim_rover or any rover on vehicle.cmd_vel_topic and vehicle.odom_topic", ("sim", "mavlink", "cmd_vel")),
+    ParamSpec("vehicle.cmd_vel_topic", "/cmd_vel", "rover: the geometry_msgs/Twist velocity command topic"),
+    ParamSpec("vehicle.odom_topic", "/odom", "rover: the nav_msgs/Odometry topic; none for 0.5 s stops the rover"),
     ParamSpec("vehicle.sim_prefix", "/roslm_sim", "topic and service prefix of the roslm_sim_vehicle node"),
     ParamSpec("vehicle.mavlink_url", "udpin:127.0.0.1:14540", "pymavlink connection: udp:, udpin:, udpout:, tcp: or a serial device[,baud]"),
     ParamSpec("vehicle.connect_timeout_s", 10.0, "seconds a backend waits for a TCP connection or a first pose before a call fails; the node itself starts at once and reports waiting_for_vehicle until the vehicle is ready"),
@@ -56,6 +64,9 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("safety.geofence", "radius", "'radius' (a circle around home) or 'box'", ("radius", "box")),
     ParamSpec("safety.geofence_radius_m", 50.0, "horizontal distance from home that the path may not exceed"),
     ParamSpec("safety.geofence_box", [-50.0, 50.0, -50.0, 50.0], "[x_min, x_max, y_min, y_max] in world NED metres, used when safety.geofence is 'box'"),
+    ParamSpec("safety.rover_geofence_radius_m", RoverSafetyLimits.geofence_radius_m, "rover: distance from the odom origin that the path may not exceed"),
+    ParamSpec("safety.rover_max_speed_m_s", RoverSafetyLimits.max_speed_m_s, "rover: fastest planned leg, and the cap on every commanded Twist"),
+    ParamSpec("safety.rover_max_yaw_rate_deg_s", RoverSafetyLimits.max_yaw_rate_deg_s, "rover: fastest planned turn, and the cap on every commanded Twist"),
     ParamSpec("safety.max_path_length_m", 300.0, "longest planned path"),
     ParamSpec("safety.max_actions", 40, "most actions (skill calls that move the vehicle) in one program"),
     ParamSpec("safety.deviation_tolerance_m", 1.0, "abort when a reached position is this far from the plan"),
@@ -125,9 +136,21 @@ def validate(params: dict[str, Any]) -> None:
     for spec in PARAMETERS:
         if spec.choices and params[spec.name] not in spec.choices:
             raise ValueError(f"{spec.name} must be one of {spec.choices}, got {params[spec.name]!r}")
+    backends = PROFILES[params["robot.profile"]].backends
+    if params["vehicle.backend"] not in backends:
+        raise ValueError(f"robot.profile {params['robot.profile']!r} needs vehicle.backend in {backends}, "
+                         f"got {params['vehicle.backend']!r}")
 
 
-def safety_limits(params: dict[str, Any]) -> SafetyLimits:
+def safety_limits(params: dict[str, Any]) -> SafetyLimits | RoverSafetyLimits:
+    if params["robot.profile"] == "rover":
+        return RoverSafetyLimits(
+            geofence_radius_m=float(params["safety.rover_geofence_radius_m"]),
+            max_speed_m_s=float(params["safety.rover_max_speed_m_s"]),
+            max_yaw_rate_deg_s=float(params["safety.rover_max_yaw_rate_deg_s"]),
+            max_path_length_m=float(params["safety.max_path_length_m"]),
+            max_actions=int(params["safety.max_actions"]),
+        )
     box = tuple(float(v) for v in params["safety.geofence_box"])
     if len(box) != 4:
         raise ValueError("safety.geofence_box needs 4 numbers: x_min, x_max, y_min, y_max")
@@ -167,9 +190,10 @@ def deviation_tolerance(params: dict[str, Any]) -> Tolerance:
 
 @dataclass(frozen=True)
 class ModelChoice:
-    path: Path
+    path: Path  # the base
     lora_path: Path | None
     prompt_style: str
+    merge_adapter: bool = False  # load the cached merge of lora_path into path instead of both
 
 
 def resolve_model_file(reference: str) -> Path:
@@ -190,12 +214,12 @@ def model_choice(params: dict[str, Any]) -> ModelChoice:
         lora = params["model.lora_path"]
         return ModelChoice(resolve_model_file(params["model.path"]),
                            resolve_model_file(lora) if lora else None,
-                           params["model.prompt_style"] or "gsce")
+                           params["model.prompt_style"] or "gsce", bool(params["model.merge_adapter"]))
     shipped = yaml.safe_load((share_dir() / "models" / "default.yaml").read_text())
     lora = params["model.lora_path"] or shipped.get("lora")
     return ModelChoice(resolve_model_file(shipped["base"]),
                        resolve_model_file(lora) if lora else None,
-                       params["model.prompt_style"] or shipped["prompt_style"])
+                       params["model.prompt_style"] or shipped["prompt_style"], bool(params["model.merge_adapter"]))
 
 
 

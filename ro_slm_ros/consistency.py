@@ -9,22 +9,30 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
 * slopes: "30 degrees below the horizontal", "an angle of 30 degrees from the horizontal axis";
 * absolute headings: "face east", "the nose points south-west", "heading 090", "bearing 300";
 * absolute heights: "climb to 15 m", "an altitude of 6 m", "18 m altitude";
-* shapes with a side: "a 5 m square", "a triangle with 7 m sides", "four legs of 5 metres";
+* shapes with a side: "a 5 m square", "a triangle with 7 m sides", "a hexagon with 6 m sides", "four
+  legs of 5 metres", "a 10 m by 5 m rectangle";
 * repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
-* the number of steps, in instructions that have no shape, repetition or return in them.
+* the number of steps, in instructions that have no shape, repetition or return in them;
+* returns to the start: "return to the start point", "come home", "back to where you started";
+* directions of stated distances, in a step with one distance and one direction word ("8 m west",
+  "climb 4 m", "strafe right 5 m") and nothing that bends it (a shape, a slope, a turn, a diagonal).
 
 It finds a statement accounted for when the plan has, respectively: a move whose length, horizontal
 length, or world or body component is that distance (a bare number may also be a turn); a turn of
 that size either way; a move at that slope; a pose at that heading or height (the start counts);
-as many moves of the side as the shape has legs; as many moves or turns of that size as the count.
+as many moves of the side as the shape has legs; as many moves or turns of that size as the count;
+a pose back over the start after the plan has left it; a move whose component along the stated
+direction is that distance (a compass point or up/down along the world axis; forward, backward,
+left, right along the body axis of the heading before the move, or along the world axis too where
+the sentence names the world frame).
 Outside shapes and reordered text ("before", "after", "first"), a distance stated twice needs two moves;
 without shapes, repetitions or returns, the plan has no more moves than stated distances and no more
 turns than stated turns.
 
 It never claims more than it can see. A number it cannot tie to a statement ("10 by 5 metres", "three
 climbs in all"), a repetition whose antecedent may be a shape ("fly the same box again"), or an
-instruction it cannot read gives no finding. It does not check directions, order or frames: a move
-of the right length the wrong way is accounted for.
+instruction it cannot read gives no finding. It does not check order, and directions only where a
+step ties one distance to one direction word.
 """
 from __future__ import annotations
 
@@ -33,8 +41,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Iterable
 
-from .contract import GROUND_Z_M, transition, wrap_delta
-from .preflight import MOVE_EPSILON_M, TURN_EPSILON_DEG
+from .contract import GROUND_Z_M, MOVE_EPSILON_M, TURN_EPSILON_DEG, transition, wrap_delta
 
 Pose = tuple[float, float, float, float]
 
@@ -44,6 +51,7 @@ TURN_TOLERANCE_DEG = 2.0
 SLOPE_TOLERANCE_DEG = 2.0
 HEADING_TOLERANCE_DEG = 3.0
 HEIGHT_TOLERANCE_M = 0.3
+HOME_TOLERANCE_M = 0.5  # the strict scoring rule's position tolerance
 
 _DIGITS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7,
            "eight": 8, "nine": 9, "niner": 9}
@@ -66,7 +74,34 @@ _POINT = (r"(north[- ]?east|north[- ]?west|south[- ]?east|south[- ]?west|north|s
 _TURN_VERB = r"\b(?:turn|turns|turning|rotate|rotates|rotating|yaw|yaws|yawing|pan|swing|sweep|spin)\b"
 _DIRECTION = (r"\b(?:forward|forwards|ahead|back|backward|backwards|up|down|left|right|north|south|east|"
               r"west|climb|rise|descend|drop|advance|sink|lower)")
-_SHAPES = {"square": 4, "box": 4, "triangle": 3}
+_SHAPES = {"square": 4, "box": 4, "triangle": 3, "pentagon": 5, "hexagon": 6, "octagon": 8}
+_R = math.sqrt(0.5)
+# A direction word -> its frame and unit vector: "world" in NED (x north, y east, z down), "body" in
+# (forward, right, down) of the heading before the move.
+_HEADED = {"north": ("world", (1, 0, 0)), "south": ("world", (-1, 0, 0)), "east": ("world", (0, 1, 0)),
+           "west": ("world", (0, -1, 0)), "north-east": ("world", (_R, _R, 0)), "north-west": ("world", (_R, -_R, 0)),
+           "south-east": ("world", (-_R, _R, 0)), "south-west": ("world", (-_R, -_R, 0)),
+           **{word: ("world", (0, 0, -1)) for word in ("up", "upward", "upwards", "climb", "rise", "ascend")},
+           **{word: ("world", (0, 0, 1)) for word in ("down", "downward", "downwards", "descend", "drop", "sink")},
+           **{word: ("body", (1, 0, 0)) for word in ("forward", "forwards", "ahead")},
+           **{word: ("body", (-1, 0, 0)) for word in ("backward", "backwards")},
+           "right": ("body", (0, 1, 0)), "left": ("body", (0, -1, 0))}
+_HEADED_WORD = re.compile(r"\b(" + "|".join(sorted(_HEADED, key=len, reverse=True)) + r")\b")
+# Body words in a sentence that names the world frame may mean its axes ("backwards 8 m in the global frame").
+_WORLD_FRAME = re.compile(r"\b(?:world|global|compass|map|earth|absolute|fixed)\b")
+# "return to the start point", "come home", "go straight back to where you started"; not "turn back to where
+# you were pointing at the start" nor "back down to your starting height".
+_RETURN_HOME = re.compile(r"\b(?:return|returning|back|beeline|retrace\w*|come|go|head|fly|get)\b"
+                          r"(?:\s+(?!point|pointing|heading|facing|yaw|nose)[a-z']+){0,5}?\s+"
+                          r"(?:(?:the|your) start(?:ing)? (?:point|position|spot|location)\b|(?:the|your) start\b"
+                          r"(?! (?:height|altitude|heading|level))|home\b|where you (?:started|began|took off)\b)")
+_SLANTED = re.compile(r"\b(?:horizon|horizontal|level|slope|angle|diagonal|plane|direction)\b")
+# Anything in a step that makes its distance something other than one axis of one move.
+_BENT = re.compile(r"[#]|\b(?:square|box|rectangle|triangle|shape|zig|lap|loop|orbit|circle|circuit|figure"
+                   r"|diagonal|slope|angle|deg|plane|direction|top|bottom|upper|turn|rotate|yaw|face|facing|heading"
+                   r"|bearing|pattern|leg|side|corner|times|twice|thrice|again|repeat|return|retrac|revers|back\b"
+                   r"|same|each|every|total|all|more|further|another|half|both|way|toward|towards|from|per|instead"
+                   r"|not|n't|never)")
 # Words after which "do it again" may refer to a whole shape, whose moves the text does not spell out.
 _SHAPE_WORDS = re.compile(r"\b(?:square|box|rectangle|triangle|lap|pattern|loop|orbit|figure|circuit|"
                           r"shape|route|path|zig)")
@@ -84,7 +119,7 @@ _TURN_WORDS = re.compile(r"\b(?:turn|rotate|yaw|face|facing|faces|point|points|p
 
 @dataclass(frozen=True)
 class Finding:
-    kind: str  # distance, turn, slope, heading, height, shape, repetition, steps
+    kind: str  # distance, direction, return, turn, slope, heading, height, shape, repetition, steps
     message: str
 
     def __str__(self) -> str:
@@ -118,6 +153,18 @@ class _Motion:
         right = -dx * math.sin(yaw) + dy * math.cos(yaw)
         return [math.hypot(dx, dy, dz), math.hypot(dx, dy), abs(dx), abs(dy), abs(dz), abs(forward), abs(right)]
 
+    def along(self, word: str, world_frame_named: bool) -> list[float]:
+        """Signed components of the move along the direction ``word`` names: a body word along the body
+        axis, and also along the world axis where the sentence names the world frame."""
+        frame, (a, b, c) = _HEADED[word]
+        dx, dy, dz, _ = self.delta
+        world = a * dx + b * dy + c * dz
+        if frame == "world":
+            return [world]
+        yaw = math.radians(self.before[3])
+        forward, right = dx * math.cos(yaw) + dy * math.sin(yaw), -dx * math.sin(yaw) + dy * math.cos(yaw)
+        return [a * forward + b * right + c * dz] + ([world] if world_frame_named else [])
+
     @property
     def slope(self) -> float:
         dx, dy, dz, _ = self.delta
@@ -133,6 +180,7 @@ class _Statements:
     slopes: list[float] = field(default_factory=list)
     headings: list[float] = field(default_factory=list)
     heights: list[float] = field(default_factory=list)
+    directed: list[tuple[float, str]] = field(default_factory=list)  # (distance, direction word)
     unread_numbers: int = 0  # "three right": perhaps a move
     unread_angles: int = 0  # "then right 45 degrees": perhaps a turn
 
@@ -223,6 +271,15 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                 findings.append(Finding("height", f"the instruction says to be {h:g} m above home, but the plan "
                                                   f"never is (it ends at {GROUND_Z_M - poses[-1][2]:.3g} m)"))
 
+    for sentence in sentences:
+        if _SLANTED.search(" ".join(step.text for step in sentence)):
+            continue  # "climb 20 degrees above horizontal while flying 15 m west": the 15 m is not along west
+        world_frame_named = bool(_WORLD_FRAME.search(" ".join(step.text for step in sentence)))
+        for d, word in (directed for step in sentence for directed in step.said.directed):
+            if not any(_close(d, component) for m in moves for component in m.along(word, world_frame_named)):
+                findings.append(Finding("direction", f"the instruction says {d:g} m {word}, but no move in the plan "
+                                                     f"goes {d:g} m {word} (moves: {lengths_flown()})"))
+
     if not _SHAPE_WORDS.search(text) and not _ORDER_WORDS.search(text):
         # Outside shapes, whose sides the text states again leg by leg, each stated distance is its own move.
         sizes = [x for said in steps for x in said.distances + said.bare]
@@ -234,12 +291,20 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                                                     f"but the plan has {flown} move{'s' if flown != 1 else ''} "
                                                     f"of {d:g} m"))
 
+    if _RETURN_HOME.search(text):
+        away = [math.dist(p[:2], poses[0][:2]) > HOME_TOLERANCE_M for p in poses]
+        left = away.index(True) if any(away) else None
+        if left is not None and all(away[left:]):
+            findings.append(Finding("return", f"the instruction says to return to the start, but the plan never "
+                                              f"comes back over it (it ends {math.dist(poses[-1][:2], poses[0][:2]):.3g}"
+                                              f" m away)"))
+
     for side, legs, shape in _shapes(text):
         flown = sum(fits_move(side, m) for m in moves)
         if flown < legs:
             findings.append(Finding("shape", f"the instruction asks for a {shape} with {side:g} m sides, but the "
                                              f"plan has {flown} move{'s' if flown != 1 else ''} of {side:g} m, "
-                                             f"fewer than its {legs} sides"))
+                                             f"fewer than its {legs} sides of that length"))
 
     for (kind, size), (times, phrase) in sorted(_repetitions(sentences).items()):
         flown = sum((kind != "turn" and fits_move(size, m)) or (kind != "move" and fits_turn(size, m))
@@ -353,6 +418,10 @@ def _read_step(step: str) -> _Statements:
               s, said.turns, group=2)
     said.turns += [180.0] * len(re.findall(r"\bturn(?:ing|s)? (?:a)?round\b|\bhalf turn\b", s))
     said.turns += [90.0] * len(re.findall(r"\bquarter turn\b", s))
+    distances = re.findall(_DIST, s)
+    headed = _HEADED_WORD.findall(s)
+    if len(distances) == 1 and len(headed) == 1 and not _BENT.search(s):
+        said.directed.append((float(distances[0]), headed[0]))
     s = _take(_DIST, s, said.distances)
     s = _take(rf"{_DIRECTION}\s+(?:(?:off|up|down|over|by|another|more|further)\s+)?({_NUM})\b(?! m| deg)", s,
               said.bare)
@@ -375,6 +444,12 @@ def _shapes(text: str) -> list[tuple[float, int, str]]:
             found.append((float(side), _SHAPES[shape], shape))
     for match in re.finditer(rf"\b(\d+) (?:legs|sides) of {_DIST}", text):
         found.append((float(match.group(2)), int(match.group(1)), "path"))
+    # "a 10 m by 5 m rectangle", "rectangle 20 m by 10 m", "a rectangle with 9 m and 4 m sides"
+    for match in re.finditer(rf"(?<![\d.])({_NUM})(?: m)? (?:by|x) {_DIST}[- ]rectangle"
+                             rf"|\brectangle,?\s+(?:of\s+|with\s+)?({_NUM})(?: m)? (?:by|x|and) {_DIST}", text):
+        a, b = (float(match.group(1)), float(match.group(2))) if match.group(1) else \
+            (float(match.group(3)), float(match.group(4)))
+        found += [(a, 4, "rectangle")] if a == b else [(a, 2, "rectangle"), (b, 2, "rectangle")]
     return sorted(set(found))
 
 

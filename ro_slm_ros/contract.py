@@ -1,8 +1,9 @@
-"""The skill contract: the one definition of the robot API that programs are written against.
+"""The drone's skill contract: the one definition of the ``aw`` API that programs are written against.
 
 Everything that names a skill derives from ``SKILLS``: the system prompt, the executor whitelist,
 the kinematic simulator, the ROS and MAVLink backends and the README's API section (checked by
-``test/test_contract.py``).
+``test/test_contract.py``). ``Param``, ``Skill`` and ``SkillApi`` are shared with the rover's
+contract (``rover_contract.py``); ``profiles.py`` pairs each contract with its robot.
 
 Frames and units
 ----------------
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 FLY_SPEED_M_S = 2.0
 YAW_RATE_DEG_S = 45.0
@@ -22,6 +24,13 @@ VERTICAL_SPEED_M_S = 1.0
 TAKEOFF_ALTITUDE_M = 3.0
 GROUND_Z_M = 0.0
 AIRBORNE_MIN_ALTITUDE_M = 0.2
+# A skill call is an action when it moves the vehicle more than MOVE_EPSILON_M or turns it more
+# than TURN_EPSILON_DEG; less is a backend settling on its target, not a step of the program.
+MOVE_EPSILON_M = 0.05
+TURN_EPSILON_DEG = 0.5
+# Synthesis checks exactly, on plan geometry and the noiseless kinematic vehicle: there a smaller
+# change (metres or degrees) is float rounding, and a larger one, however small, a step.
+NOISELESS_EPSILON = 1e-6
 
 TAKEOFF_WHILE_AIRBORNE = (
     "If the vehicle is already airborne, aw.takeoff() does nothing: it holds the current pose and "
@@ -44,10 +53,27 @@ class Skill:
     returns: str
     moves: bool
     summary: str
+    api: str = "aw"  # the object that programs call the skill on
 
     @property
     def signature(self) -> str:
-        return f"aw.{self.name}({', '.join(p.name for p in self.params)})"
+        return f"{self.api}.{self.name}({', '.join(p.name for p in self.params)})"
+
+
+@dataclass(frozen=True)
+class SkillApi:
+    """The object that a profile's programs call (``aw``, ``gv``) and its skills, for the executor
+    and the recording layer."""
+    object_name: str
+    skills: dict[str, Skill]
+
+    @cached_property
+    def motion_skills(self) -> frozenset[str]:
+        return frozenset(name for name, skill in self.skills.items() if skill.moves)
+
+    @cached_property
+    def queries(self) -> frozenset[str]:
+        return frozenset(name for name, skill in self.skills.items() if not skill.moves)
 
 
 SKILLS: dict[str, Skill] = {
@@ -71,6 +97,7 @@ SKILLS: dict[str, Skill] = {
     )
 }
 MOTION_SKILLS = frozenset(name for name, skill in SKILLS.items() if skill.moves)
+API = SkillApi("aw", SKILLS)
 
 
 def wrap_heading(deg: float) -> float:
@@ -121,11 +148,16 @@ def skill_end_pose(name: str, args: tuple, pose: tuple[float, float, float, floa
     raise ValueError(f"{name} is not a motion skill")
 
 
+def skill_table(skills: dict[str, Skill]) -> str:
+    """A markdown table of ``skills``: call, what it returns, what it does."""
+    lines = ["| call | returns | what it does |", "|---|---|---|"]
+    lines += [f"| `{s.signature}` | {s.returns} | {s.summary} |" for s in skills.values()]
+    return "\n".join(lines)
+
+
 def api_reference_markdown() -> str:
     """The skill table used by the system prompt and the README's API section."""
-    lines = ["| call | returns | what it does |", "|---|---|---|"]
-    lines += [f"| `{s.signature}` | {s.returns} | {s.summary} |" for s in SKILLS.values()]
-    return "\n".join(lines)
+    return skill_table(SKILLS)
 
 
 def frame_rules() -> str:

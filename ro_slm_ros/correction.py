@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Callable
 
 from .consistency import Finding, check
 from .mission import Rejected
-from .preflight import Plan
+from .rehearsal import Plan
 
 if TYPE_CHECKING:  # model.py reads config, which reads CorrectionSettings from here
     from .model import CodeModel, Generation
@@ -72,7 +72,8 @@ class Choice:
                 "agreement": round(self.agreement, 3)}
 
 
-def rehearse(instruction: str, generation: Generation, preflight: Callable[[str], Plan]) -> Candidate:
+def assess(instruction: str, generation: Generation, preflight: Callable[[str], Plan]) -> Candidate:
+    """One drawn program, pre-flighted and checked against the instruction."""
     try:
         plan = preflight(generation.code)
     except Rejected as err:
@@ -84,7 +85,7 @@ def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
            settings: CorrectionSettings) -> Choice:
     """Candidates for ``instruction`` and the one to fly, if any."""
     started = time.monotonic()
-    candidates = [rehearse(instruction, model.generate(instruction), preflight)]
+    candidates = [assess(instruction, model.generate(instruction), preflight)]
     if settings.max_candidates == 0:
         only = candidates[0]
         return Choice(candidates, only if only.plan is not None else None, 1.0 if only.plan is not None else 0.0)
@@ -93,7 +94,7 @@ def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
             if time.monotonic() - started >= settings.budget_s:
                 break
             generation = model.generate(instruction, temperature=settings.temperature, seed=settings.seed + number)
-            candidates.append(rehearse(instruction, generation, preflight))
+            candidates.append(assess(instruction, generation, preflight))
     return _select(candidates)
 
 

@@ -21,7 +21,7 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from .contract import SKILLS
+from .contract import API, SkillApi
 from .errors import ProgramAborted, SkillError
 
 
@@ -151,7 +151,7 @@ def _name_node_error(name: str) -> str | None:
     return None
 
 
-def _check_node(node: ast.AST) -> None:
+def _check_node(node: ast.AST, api: SkillApi) -> None:
     if type(node) not in _ALLOWED_NODES:
         raise ProgramRejected(f"{type(node).__name__} is not allowed", node)
     if isinstance(node, ast.Import):
@@ -161,12 +161,12 @@ def _check_node(node: ast.AST) -> None:
         problem = _name_node_error(node.id)
         if problem:
             raise ProgramRejected(problem, node)
-        if isinstance(node.ctx, ast.Store) and node.id in RESERVED_NAMES:
+        if isinstance(node.ctx, ast.Store) and (node.id in RESERVED_NAMES or node.id == api.object_name):
             raise ProgramRejected(f"cannot assign to '{node.id}'", node)
     elif isinstance(node, ast.Attribute):
-        _check_attribute(node)
+        _check_attribute(node, api)
     elif isinstance(node, ast.Call):
-        _check_call(node)
+        _check_call(node, api)
     elif isinstance(node, ast.Constant):
         value = node.value
         if not isinstance(value, (int, float, str, bool, type(None))):
@@ -225,17 +225,17 @@ def _check_target(target: ast.AST) -> None:
     raise ProgramRejected(f"cannot assign to {type(target).__name__}", target)
 
 
-def _check_attribute(node: ast.Attribute) -> None:
-    if not isinstance(node.value, ast.Name) or node.value.id not in ("aw", "math"):
-        raise ProgramRejected("attribute access is only allowed on 'aw' and 'math'", node)
+def _check_attribute(node: ast.Attribute, api: SkillApi) -> None:
+    if not isinstance(node.value, ast.Name) or node.value.id not in (api.object_name, "math"):
+        raise ProgramRejected(f"attribute access is only allowed on '{api.object_name}' and 'math'", node)
     owner, attr = node.value.id, node.attr
-    if owner == "aw" and attr not in SKILLS:
-        raise ProgramRejected(f"aw.{attr} is not a skill; skills are: {', '.join(SKILLS)}", node)
+    if owner == api.object_name and attr not in api.skills:
+        raise ProgramRejected(f"{owner}.{attr} is not a skill; skills are: {', '.join(api.skills)}", node)
     if owner == "math" and attr not in MATH_FUNCTIONS | MATH_CONSTANTS:
         raise ProgramRejected(f"math.{attr} is not allowed", node)
 
 
-def _check_call(node: ast.Call) -> None:
+def _check_call(node: ast.Call, api: SkillApi) -> None:
     if node.keywords:
         raise ProgramRejected("keyword arguments are not allowed", node)
     if any(isinstance(arg, ast.Starred) for arg in node.args):
@@ -246,8 +246,8 @@ def _check_call(node: ast.Call) -> None:
             raise ProgramRejected(f"call to '{func.id}' is not allowed", node)
         return
     if isinstance(func, ast.Attribute) and isinstance(func.value, ast.Name):
-        if func.value.id == "aw":
-            skill = SKILLS.get(func.attr)
+        if func.value.id == api.object_name:
+            skill = api.skills.get(func.attr)
             if skill and len(node.args) != len(skill.params):
                 raise ProgramRejected(
                     f"{skill.signature} takes {len(skill.params)} argument(s), got {len(node.args)}", node)
@@ -256,7 +256,7 @@ def _check_call(node: ast.Call) -> None:
             if func.attr in MATH_CONSTANTS:
                 raise ProgramRejected(f"math.{func.attr} is not callable", node)
             return
-    raise ProgramRejected("only aw.*, math.* and whitelisted builtins can be called", node)
+    raise ProgramRejected(f"only {api.object_name}.*, math.* and whitelisted builtins can be called", node)
 
 
 def _check_nesting(tree: ast.AST) -> None:
@@ -269,8 +269,8 @@ def _check_nesting(tree: ast.AST) -> None:
         stack.extend((child, depth + 1) for child in ast.iter_child_nodes(node))
 
 
-def parse_program(source: str, limits: ExecutionLimits = ExecutionLimits()) -> ast.Module:
-    """Parse and whitelist-check a program (markdown fences are stripped first)."""
+def parse_program(source: str, limits: ExecutionLimits = ExecutionLimits(), api: SkillApi = API) -> ast.Module:
+    """Parse and whitelist-check a program against ``api`` (markdown fences are stripped first)."""
     if len(source) > limits.max_text_chars:
         raise ProgramRejected(f"program text is longer than {limits.max_text_chars} characters")
     code = strip_code_fences(source)
@@ -289,7 +289,7 @@ def parse_program(source: str, limits: ExecutionLimits = ExecutionLimits()) -> a
     _check_nesting(tree)
     called = {id(node.func) for node in ast.walk(tree) if isinstance(node, ast.Call)}
     for node in ast.walk(tree):
-        _check_node(node)
+        _check_node(node, api)
         if isinstance(node, ast.Attribute) and id(node) not in called and node.attr not in MATH_CONSTANTS:
             raise ProgramRejected(f"{node.value.id}.{node.attr} can only be called", node)
     return tree
@@ -359,12 +359,13 @@ class ProgramRun:
 
 
 class Interpreter:
-    """Runs a whitelisted program against a skill target (any object with the contract's methods)."""
+    """Runs a whitelisted program against a skill target (any object with ``api``'s methods)."""
 
     def __init__(self, target: Any, limits: ExecutionLimits = ExecutionLimits(),
                  cancel: threading.Event | None = None,
-                 after_statement: Callable[[ast.stmt], None] | None = None):
+                 after_statement: Callable[[ast.stmt], None] | None = None, api: SkillApi = API):
         self._target = target
+        self._api = api
         self._after_statement = after_statement
         self._limits = limits
         self._cancel = cancel
@@ -586,7 +587,7 @@ class Interpreter:
             return self._vars[node.id]
         if node.id == "math" and not self._math_imported:
             raise ProgramError("math is used before 'import math'", node)
-        if node.id in BUILTINS or node.id in ("aw", "math"):
+        if node.id in BUILTINS or node.id in (self._api.object_name, "math"):
             raise ProgramError(f"'{node.id}' can only be called", node)
         raise ProgramError(f"name '{node.id}' is not defined", node)
 
@@ -669,7 +670,7 @@ class Interpreter:
             raise ProgramError(f"{name}(): {err}", node) from None
 
     def _skill(self, name: str, args: list[Any], node: ast.Call) -> Any:
-        skill = SKILLS[name]
+        skill = self._api.skills[name]
         checked = [self._skill_arg(param.kind, value, skill.signature, node)
                    for param, value in zip(skill.params, args)]
         self._run.skill_calls += 1

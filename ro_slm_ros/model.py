@@ -73,8 +73,11 @@ class LlamaCppModel:
 
     def __init__(self, model_path: Path, lora_path: Path | None = None, prompt_style: str = "gsce",
                  n_threads: int = 2, n_ctx: int = 2048, temperature: float = 0.0,
-                 max_tokens: int = 384, seed: int = 0):
+                 max_tokens: int = 384, seed: int = 0, prompt_lookup_tokens: int = 0):
+        """``prompt_lookup_tokens``: draft this many tokens by prompt lookup (n-gram matches in the
+        text so far; the model verifies them, so greedy output is unchanged); 0 drafts none."""
         from llama_cpp import Llama
+        from llama_cpp.llama_speculative import LlamaPromptLookupDecoding
 
         for path in (model_path, lora_path):
             if path is not None and not Path(path).is_file():
@@ -87,16 +90,26 @@ class LlamaCppModel:
         _route_llama_log()
         with contextlib.redirect_stderr(io.StringIO()):  # the Python side of the verbose load report
             self._llm = Llama(model_path=str(model_path), lora_path=str(lora_path) if lora_path else None,
-                              n_threads=n_threads, n_ctx=n_ctx, seed=seed, verbose=True)
+                              n_threads=n_threads, n_ctx=n_ctx, seed=seed, verbose=True,
+                              draft_model=LlamaPromptLookupDecoding(num_pred_tokens=prompt_lookup_tokens)
+                              if prompt_lookup_tokens > 0 else None)
         self._llm.verbose = False
 
     @classmethod
     def from_params(cls, params: dict[str, Any]) -> "LlamaCppModel":
-        """The model that the ``model.*`` parameters choose (see ``config.model_choice``)."""
+        """The model that the ``model.*`` parameters choose (see ``config.model_choice``): with
+        ``model.merge_adapter``, the base with the adapter merged in (``merge.ensure_merged``), built
+        first if the cache lacks it."""
         choice = config.model_choice(params)
-        return cls(choice.path, choice.lora_path, choice.prompt_style, params["model.n_threads"],
+        path, lora_path = choice.path, choice.lora_path
+        if choice.merge_adapter and lora_path is not None:
+            from .merge import ensure_merged
+            # a warning: a build delays the first program by seconds, and it shows with no logging set up
+            path = ensure_merged(path, lora_path, log=logging.getLogger(__name__).warning)
+            lora_path = None
+        return cls(path, lora_path, choice.prompt_style, params["model.n_threads"],
                    params["model.n_ctx"], params["model.temperature"], params["model.max_tokens"],
-                   params["model.seed"])
+                   params["model.seed"], params["model.prompt_lookup_tokens"])
 
     def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
         started = time.monotonic()

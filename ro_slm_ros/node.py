@@ -1,5 +1,8 @@
 """roslm_node: instruction -> model -> verified program -> vehicle, with a status for every step.
 
+``robot.profile`` chooses the robot (``profiles.py``): the drone (``aw``) or the rover (``gv``, on
+``cmd_vel``/``odom``).
+
 Topics (relative names, so a namespace or remap applies):
 
 * ``roslm/instruction`` (std_msgs/String, in): plain text, or JSON ``{"id": ..., "text": ...}``.
@@ -35,7 +38,8 @@ from . import config
 from .jobs import JobQueue, printable
 from .mission import MissionRunner
 from .model import CodeModel, LlamaCppModel
-from .vehicles import Vehicle
+from .profiles import PROFILES
+from .vehicles import Robot
 
 BUILT_IN_PARAMETERS = {"use_sim_time", "start_type_description_service"}
 INPUT_DEPTH = 1000
@@ -56,13 +60,15 @@ class RoslmNode(Node):
     the parameters.
     """
 
-    def __init__(self, model: CodeModel | None = None, vehicle: Vehicle | None = None, **kwargs):
+    def __init__(self, model: CodeModel | None = None, vehicle: Robot | None = None, **kwargs):
         super().__init__("roslm_node", **kwargs)
         self.params = self._declare_parameters()
+        self.profile = PROFILES[self.params["robot.profile"]]
         self._vehicle = vehicle or self._make_vehicle()
         runner = MissionRunner(self._vehicle, config.safety_limits(self.params),
                                config.execution_limits(self.params),
-                               config.deviation_tolerance(self.params), self.params["safety.on_abort"])
+                               config.deviation_tolerance(self.params), self.params["safety.on_abort"],
+                               self.profile)
         self._code_pub = self.create_publisher(String, "roslm/code", reliable(10))
         self._status_pub = self.create_publisher(String, "roslm/status", reliable(STATUS_DEPTH))
         self._ready: str | None | bool = False  # False: not yet published
@@ -98,8 +104,16 @@ class RoslmNode(Node):
         config.validate(params)
         return params
 
-    def _make_vehicle(self) -> Vehicle:
+    def _make_vehicle(self) -> Robot:
         tolerance = config.vehicle_tolerance(self.params)
+        if self.params["vehicle.backend"] == "cmd_vel":
+            from .vehicles.ros_rover import RosRover
+            self.get_logger().info(f"driving a rover on {self.params['vehicle.cmd_vel_topic']} "
+                                   f"and {self.params['vehicle.odom_topic']}")
+            return RosRover(self, self.params["vehicle.cmd_vel_topic"], self.params["vehicle.odom_topic"],
+                            tolerance, self.params["vehicle.connect_timeout_s"],
+                            self.params["vehicle.skill_timeout_margin_s"],
+                            self.params["safety.rover_max_speed_m_s"], self.params["safety.rover_max_yaw_rate_deg_s"])
         if self.params["vehicle.backend"] == "mavlink":
             from .vehicles.mavlink import MavlinkVehicle
             self.get_logger().warning(f"flying a MAVLink vehicle at {self.params['vehicle.mavlink_url']}")
@@ -112,13 +126,17 @@ class RoslmNode(Node):
                              self.params["vehicle.skill_timeout_margin_s"])
 
     def _load_model(self) -> CodeModel:
+        if self.profile.name != "drone":
+            # LlamaCppModel prompts with the drone's contract, and no model is trained for another yet.
+            raise RuntimeError(f"no code model for robot.profile {self.profile.name!r} yet; programs on "
+                               "roslm/program still run")
         model = LlamaCppModel.from_params(self.params)
         self.get_logger().info(f"loaded {model.model_path.name}"
                                + (f" with adapter {model.lora_path.name}" if model.lora_path else ""))
         return model
 
     @property
-    def vehicle(self) -> Vehicle:
+    def vehicle(self) -> Robot:
         return self._vehicle
 
     # adapters

@@ -1,11 +1,15 @@
-"""System prompts, built from the skill contract.
+"""System prompts, built from the skill contracts: ``PROMPT_STYLES`` for the drone,
+``ROVER_PROMPT_STYLES`` for the rover (``profiles.py`` gives each profile its own).
 
 * ``gsce``: the long prompt in the style of the GSCE baseline (guidelines, the skill API, frame and
-  yaw rules with the body-to-world transform, two worked examples), for untuned or large models.
+  yaw rules with the body-to-world transform, worked examples), for untuned or large models.
 * ``compact``: the short prompt that the fine-tuned models are trained and run with.
 """
 from __future__ import annotations
 
+from typing import Callable
+
+from . import rover_contract
 from .contract import api_reference_markdown, frame_rules
 
 WORKED_EXAMPLES: tuple[tuple[str, str], ...] = (
@@ -31,9 +35,11 @@ WORKED_EXAMPLES: tuple[tuple[str, str], ...] = (
 )
 
 
+def worked_examples(examples: tuple[tuple[str, str], ...]) -> str:
+    return "\n\n".join(f"Instruction: {instruction}\n```python\n{code}\n```" for instruction, code in examples)
+
+
 def gsce_system_prompt() -> str:
-    examples = "\n\n".join(
-        f"Instruction: {instruction}\n```python\n{code}\n```" for instruction, code in WORKED_EXAMPLES)
     return (
         "You write Python programs that fly a multirotor drone through the `aw` object.\n\n"
         "Guidelines:\n"
@@ -47,7 +53,7 @@ def gsce_system_prompt() -> str:
         f"Frames and heading:\n{frame_rules()}\n"
         "Turning clockwise by a adds a to the heading; counterclockwise subtracts it. "
         "'Face east' means aw.set_yaw(90).\n\n"
-        f"Examples:\n\n{examples}"
+        f"Examples:\n\n{worked_examples(WORKED_EXAMPLES)}"
     )
 
 
@@ -57,9 +63,53 @@ def compact_system_prompt() -> str:
 
 PROMPT_STYLES = {"gsce": gsce_system_prompt, "compact": compact_system_prompt}
 
+ROVER_WORKED_EXAMPLES: tuple[tuple[str, str], ...] = (
+    (
+        "Drive a square with 1.5 meter sides, turning left at each corner.",
+        "for i in range(4):\n"
+        "    gv.move(1.5, 0)\n"
+        "    gv.turn(90)",
+    ),
+    (
+        "Drive 2 meters forward, slide 1 meter to the right, then go back to where you started and face north.",
+        "x, y, yaw = gv.get_pose()\n"
+        "gv.move(2, 0)\n"
+        "gv.move(0, -1)\n"
+        "gv.move_to(x, y)\n"
+        "gv.turn_to(90)",
+    ),
+)
 
-def chat_messages(instruction: str, style: str) -> list[dict[str, str]]:
-    if style not in PROMPT_STYLES:
-        raise ValueError(f"unknown prompt style {style!r}; choose from {sorted(PROMPT_STYLES)}")
-    return [{"role": "system", "content": PROMPT_STYLES[style]()},
+
+def rover_gsce_system_prompt() -> str:
+    return (
+        "You write Python programs that drive an omnidirectional ground robot through the `gv` object.\n\n"
+        "Guidelines:\n"
+        "- Reply with one Python code block and nothing else.\n"
+        "- Use only the `gv` skills below, `import math`, arithmetic, lists, `for i in range(n)` and `if`.\n"
+        "- gv.move is relative to the rover's own frame and keeps the heading: the base can drive "
+        "sideways. gv.move_to goes to an absolute point; read the pose with gv.get_pose() first to "
+        "compute one.\n"
+        "- One skill call per action, in the order the instruction gives them.\n\n"
+        f"Skills:\n{rover_contract.api_reference_markdown()}\n\n"
+        f"Frames and heading:\n{rover_contract.frame_rules()}\n"
+        "'Turn left by a' means gv.turn(a), 'turn right by a' means gv.turn(-a). "
+        "'Face north' means gv.turn_to(90).\n\n"
+        f"Examples:\n\n{worked_examples(ROVER_WORKED_EXAMPLES)}"
+    )
+
+
+def rover_compact_system_prompt() -> str:
+    return "Write a Python program for the rover API `gv` (odom frame ENU, yaw counter-clockwise from east)."
+
+
+ROVER_PROMPT_STYLES = {"gsce": rover_gsce_system_prompt, "compact": rover_compact_system_prompt}
+
+
+def chat_messages(instruction: str, style: str,
+                  styles: dict[str, Callable[[], str]] = PROMPT_STYLES) -> list[dict[str, str]]:
+    """The chat for ``instruction`` under prompt ``style`` of a profile's ``styles``."""
+    if style not in styles:
+        raise ValueError(f"unknown prompt style {style!r}; choose from {sorted(styles)}")
+    return [{"role": "system", "content": styles[style]()},
             {"role": "user", "content": instruction}]

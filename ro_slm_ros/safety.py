@@ -1,8 +1,9 @@
 """Safety limits, and the guard that enforces them in front of every vehicle backend.
 
-Pre-flight checks a whole plan against ``SafetyLimits``. ``SafetyGuard`` checks each motion command
-again, on its own, just before it reaches the vehicle, so that no target outside the limits is ever
-commanded, whatever the plan said.
+Pre-flight checks a whole plan against ``SafetyLimits`` (the drone) or ``RoverSafetyLimits``.
+``SafetyGuard`` and ``RoverSafetyGuard`` check each motion command again, on their own, just before
+it reaches the vehicle, so that no target outside the limits is ever commanded, whatever the plan
+said.
 """
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .contract import GROUND_Z_M, skill_end_pose
+from . import rover_contract
+from .contract import GROUND_Z_M, skill_end_pose, wrap_delta
 from .errors import SkillError
 
 
@@ -21,6 +23,15 @@ class SafetyLimits:
     geofence_radius_m: float = 50.0
     # (x_min, x_max, y_min, y_max) in world NED metres; replaces the radius when set.
     geofence_box: tuple[float, float, float, float] | None = None
+    max_path_length_m: float = 300.0
+    max_actions: int = 40
+
+
+@dataclass(frozen=True)
+class RoverSafetyLimits:
+    geofence_radius_m: float = 10.0  # around the odom origin
+    max_speed_m_s: float = rover_contract.SPEED_M_S
+    max_yaw_rate_deg_s: float = rover_contract.YAW_RATE_DEG_S
     max_path_length_m: float = 300.0
     max_actions: int = 40
 
@@ -41,10 +52,32 @@ def geofence_violation(limits: SafetyLimits, x: float, y: float) -> str | None:
         if not (x_min <= x <= x_max and y_min <= y <= y_max):
             return f"point ({x:.1f}, {y:.1f}) leaves the geofence box {list(limits.geofence_box)}"
         return None
+    return radius_violation(limits.geofence_radius_m, x, y)
+
+
+def radius_violation(radius_m: float, x: float, y: float) -> str | None:
+    """Why (x, y) is farther than ``radius_m`` from home (the drone's, or the rover's odom origin), or None."""
     distance = math.hypot(x, y)
-    if distance > limits.geofence_radius_m:
-        return (f"point ({x:.1f}, {y:.1f}) is {exact(distance, limits.geofence_radius_m)} m from home, "
-                f"beyond the {limits.geofence_radius_m:g} m geofence")
+    if distance > radius_m:
+        return (f"point ({x:.1f}, {y:.1f}) is {exact(distance, radius_m)} m from home, "
+                f"beyond the {radius_m:g} m geofence")
+    return None
+
+
+def speed_violation(limits: RoverSafetyLimits,
+                    trajectory: list[tuple[float, float, float, float, float]]) -> str | None:
+    """Why a leg of the (time, x, y, z, yaw) trajectory drives or turns faster than the limits, or None."""
+    for number, (a, b) in enumerate(zip(trajectory, trajectory[1:]), start=1):
+        dt = b[0] - a[0]
+        if dt <= 0:
+            continue
+        speed = math.dist(a[1:3], b[1:3]) / dt
+        yaw_rate = abs(wrap_delta(b[4] - a[4])) / dt
+        if speed > limits.max_speed_m_s * (1 + 1e-9):
+            return f"leg {number} drives at {speed:.2f} m/s, over the {limits.max_speed_m_s:g} m/s speed limit"
+        if yaw_rate > limits.max_yaw_rate_deg_s * (1 + 1e-9):
+            return (f"leg {number} turns at {yaw_rate:.1f} deg/s, over the "
+                    f"{limits.max_yaw_rate_deg_s:g} deg/s turn-rate limit")
     return None
 
 
@@ -97,3 +130,41 @@ class SafetyGuard:
         problem = geofence_violation(self.limits, x, y) or altitude_violation(self.limits, z)
         if problem:
             raise SkillError(f"safety guard refused aw.{name}: {problem}")
+
+
+class RoverSafetyGuard:
+    """Stands in front of a rover and refuses any move whose target leaves the geofence (a disc, so
+    checking the end of each straight leg is enough). The backend caps the speed."""
+
+    def __init__(self, rover: Any, limits: RoverSafetyLimits):
+        self.vehicle = rover
+        self.limits = limits
+
+    def state(self):
+        return self.vehicle.state()
+
+    def get_pose(self) -> list[float]:
+        return self.vehicle.get_pose()
+
+    def move(self, forward_m: float, left_m: float) -> None:
+        self._check("move", (forward_m, left_m))
+        self.vehicle.move(forward_m, left_m)
+
+    def move_to(self, x: float, y: float) -> None:
+        self._check("move_to", (x, y))
+        self.vehicle.move_to(x, y)
+
+    def turn(self, deg: float) -> None:
+        self.vehicle.turn(deg)
+
+    def turn_to(self, deg: float) -> None:
+        self.vehicle.turn_to(deg)
+
+    def stop(self) -> None:
+        self.vehicle.stop()
+
+    def _check(self, name: str, args: tuple[float, ...]) -> None:
+        x, y, _, _ = rover_contract.skill_end_pose(name, args, self.vehicle.state().pose)
+        problem = radius_violation(self.limits.geofence_radius_m, x, y)
+        if problem:
+            raise SkillError(f"safety guard refused {rover_contract.OBJECT}.{name}: {problem}")

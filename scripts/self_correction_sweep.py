@@ -17,10 +17,11 @@ from pathlib import Path
 
 from ro_slm_ros.correction import CorrectionSettings, choose
 from ro_slm_ros.evaluation.run import by_category
-from ro_slm_ros.evaluation.scoring import STRICT, fly, score_flight
 from ro_slm_ros.evaluation.suites import load_suite
 from ro_slm_ros.mission import MissionRunner
 from ro_slm_ros.model import Generation
+from ro_slm_ros.rehearsal import rehearse
+from ro_slm_ros.scoring import STRICT, score_flight
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
 
@@ -57,7 +58,7 @@ def main() -> None:
                 replay = Replay(row["correction"]["candidate_codes"])
                 chosen = choose(task.instruction, replay, preflight, settings).chosen
                 success = chosen is not None and any(
-                    score_flight(fly(chosen.generation.code), [e], STRICT).success
+                    score_flight(rehearse(chosen.generation.code), [e], STRICT).success
                     for e in [task.expected] + task.alternatives)
                 single = row["correction"]["first_strict_success"]
                 successes += success

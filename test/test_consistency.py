@@ -60,14 +60,19 @@ def _world(steps):
 
 
 def planted_faults(actions):
-    """(kind, faulty actions): each step dropped, each doubled, each move's length scaled, and each
-    immediately repeated block of steps (compared in the body frame) flown once instead of twice."""
+    """(kind, faulty actions): each step dropped, each doubled, each move's length scaled, each
+    horizontal move reversed or flown along the other axis, and each immediately repeated block of
+    steps (compared in the body frame) flown once instead of twice."""
     for i, action in enumerate(actions):
         yield "dropped step", actions[:i] + actions[i + 1:]
         yield "doubled step", actions[:i + 1] + actions[i:]
         if math.hypot(*action[:3]) > 0.05:
             for factor in (0.5, 1.5):
                 yield "wrong distance", actions[:i] + [[v * factor for v in action[:3]] + [action[3]]] + actions[i + 1:]
+        if math.hypot(*action[:2]) > 0.05:
+            dx, dy, dz, dyaw = action
+            for wrong in ([-dx, -dy, dz, dyaw], [dy, dx, dz, dyaw]):
+                yield "wrong direction", actions[:i] + [wrong] + actions[i + 1:]
     steps, seen = _body(actions), set()
     for period in range(1, len(steps) // 2 + 1):
         for first in range(len(steps) - 2 * period + 1):
@@ -99,12 +104,12 @@ def catch_rates():
     return rates
 
 
-# Floors a little under the rates measured when the check was written (all suites, dev suite included):
-# dropped step 40%, doubled step 23%, wrong distance 42%, missing repetition 29%. Squares and other shapes,
-# whose legs repeat the same size, hide most faults: the basic suites' one- and two-step tasks show the
-# check's reach without them.
+# Floors a little under the rates measured when each rule was written (all suites, dev suite included):
+# dropped step 40%, doubled step 23%, wrong distance 42%, missing repetition 29%, wrong direction 24%.
+# Squares and other shapes, whose legs repeat the same size, hide most faults: the basic suites' one- and
+# two-step tasks show the check's reach without them.
 @pytest.mark.parametrize("kind, floor", [("dropped step", 0.35), ("doubled step", 0.20), ("wrong distance", 0.38),
-                                         ("missing repetition", 0.25)])
+                                         ("missing repetition", 0.25), ("wrong direction", 0.20)])
 def test_planted_faults_are_caught(catch_rates, kind, floor):
     hits, total = catch_rates[kind]
     per_suite = {name: catch_rates.get((name, kind)) for name in SUITES if (name, kind) in catch_rates}
@@ -134,6 +139,17 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
     ("Rotate 180 degrees, then fly 4 m forward.", "aw.set_yaw(180)\naw.set_yaw(0)\naw.set_yaw(180)\n"
                                                  "aw.fly_to([-4, 0, -10])", "steps"),
     ("Forward eight.", "aw.fly_to([6, 0, -10])", "distance"),
+    ("Fly 8 m west.", "aw.fly_to([-8, 0, -10])", "direction"),
+    ("Face east, then go forward 8 m.", "aw.set_yaw(90)\naw.fly_to([8, 0, -10])", "direction"),
+    ("Fly north-east 10 metres.", "aw.fly_to([10, 0, -10])", "direction"),
+    ("Descend 3 m.", "aw.fly_to([0, 0, -13])", "direction"),
+    ("Go north 12 m and come home.", "aw.fly_to([12, 0, -10])", "return"),
+    ("Fly a 10 m by 5 m rectangle, heading held.",
+     "aw.fly_to([10, 0, -10])\naw.fly_to([10, 10, -10])\naw.fly_to([0, 10, -10])\naw.fly_to([0, 0, -10])", "shape"),
+    ("Fly a hexagon with 6 m sides, without turning.",
+     "aw.fly_to([6, 0, -10])\naw.fly_to([6, 6, -10])\naw.fly_to([0, 6, -10])\naw.fly_to([0, 0, -10])", "shape"),
+    ("Fly south 6 m, then east 6 m, then return to where you started.",
+     "aw.fly_to([-6, 0, -10])\naw.fly_to([-6, 6, -10])\naw.fly_to([-6, 0, -10])", "return"),
 ])
 def test_specific_faults_are_caught(instruction, program, kind):
     findings = check(instruction, plan_of(program))
@@ -151,6 +167,17 @@ def test_specific_faults_are_caught(instruction, program, kind):
     ("Climb one and a half metres, then go forward twelve.", "aw.fly_to([0, 0, -11.5])\naw.fly_to([12, 0, -11.5])"),
     ("Heading zero-niner-zero. Forward one-two metres.", "aw.set_yaw(90)\naw.fly_to([0, 12, -10])"),
     ("In one move, go to the point 3 m north and 3 m east.", "aw.fly_to([3, 3, -10])"),
+    ("Fly north-east 10 metres.", "aw.fly_to([7.071, 7.071, -10])"),
+    ("Turn left 90 degrees, then fly east 7 metres in world coordinates, then forward 7 metres.",
+     "aw.set_yaw(270)\naw.fly_to([0, 7, -10])\naw.fly_to([0, 0, -10])"),
+    ("Face east, then move backwards 8 m in the global frame.", "aw.set_yaw(90)\naw.fly_to([-8, 0, -10])"),
+    ("Yaw left 120 degrees, then yaw back to where you were pointing at the start.",  # a heading, not a place
+     "aw.set_yaw(240)\naw.set_yaw(0)"),
+    ("Fly 10 m in the top-right direction at 30 degrees above the horizontal.",  # not along one axis
+     "aw.fly_to([0, 8.66, -15])"),
+    ("Go north 12 m and come home.", "aw.fly_to([12, 0, -10])\naw.fly_to([0, 0, -10])"),
+    ("Fly a rectangle 10 m by 5 m, heading held.",
+     "aw.fly_to([10, 0, -10])\naw.fly_to([10, 5, -10])\naw.fly_to([0, 5, -10])\naw.fly_to([0, 0, -10])"),
 ])
 def test_the_right_plan_has_no_finding(instruction, program):
     assert check(instruction, plan_of(program)) == []

@@ -12,9 +12,10 @@ from pathlib import Path
 
 import pytest
 
-from ro_slm_ros.evaluation.scoring import STRICT, fly, score_flight
 from ro_slm_ros.evaluation.suites import BUILT_IN, load_suite
 from ro_slm_ros.preflight import SafetyLimits, check_plan, dry_run
+from ro_slm_ros.rehearsal import rehearse
+from ro_slm_ros.scoring import STRICT, score_flight
 from ro_slm_ros.synthesis.decontamination import normalise
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START
 
@@ -89,10 +90,10 @@ def test_every_action_is_a_move_or_a_turn_within_the_limits(tasks):
 
 def test_every_reference_flies_its_expected_transitions_under_the_strict_rule_and_passes_preflight(tasks):
     for task in tasks:
-        flight = fly(task.reference)
+        flight = rehearse(task.reference)
         assert flight.error is None, (task.id, flight.error)
         score = score_flight(flight, [task.expected], STRICT)
-        assert score.success and score.completeness == 1.0, (task.id, flight.call_actions)
+        assert score.success and score.completeness == 1.0, (task.id, flight.call_transitions)
         plan = dry_run(task.reference, BENCHMARK_START)
         check_plan(plan, SafetyLimits())
         assert len(plan.actions) == len(task.expected), task.id

@@ -2,7 +2,7 @@
 import pytest
 
 from ro_slm_ros.executor import Interpreter, parse_program, strip_code_fences
-from ro_slm_ros.preflight import SkillRecorder
+from ro_slm_ros.recording import SkillRecorder
 from ro_slm_ros.vehicles.kinematic import SimulatedVehicle
 
 

@@ -4,7 +4,8 @@ import json
 import pytest
 
 from ro_slm_ros.evaluation.run import evaluate
-from ro_slm_ros.evaluation.sources import ChatEndpoint, ChatEndpointError, OpenAISource
+from ro_slm_ros.chat_endpoint import ChatEndpoint, ChatEndpointError
+from ro_slm_ros.evaluation.sources import OpenAISource
 from ro_slm_ros.evaluation.suites import Task
 
 

@@ -110,8 +110,8 @@ FINE_TUNED_BASIC = ("basic-04", "basic-12", "basic-20")
 
 
 def test_shipped_fine_tuned_model_flies_basic_tasks_end_to_end(graph):
-    from ro_slm_ros.evaluation.scoring import STRICT, score_actions
     from ro_slm_ros.evaluation.suites import load_suite
+    from ro_slm_ros.scoring import STRICT, score_actions
 
     def as_if_facing_north(actions, start_yaw_deg):
         """Suite transitions start at yaw 0; the vehicle keeps the heading the previous task left."""

@@ -1,7 +1,8 @@
 """Both scoring rules on hand-made traces."""
 import pytest
 
-from ro_slm_ros.evaluation.scoring import REFERENCE, STRICT, Flight, fly, score_actions, score_flight
+from ro_slm_ros.rehearsal import rehearse
+from ro_slm_ros.scoring import REFERENCE, STRICT, score_actions, score_flight
 
 EXPECTED = [[0, 0, 0, 90], [0, 4, 0, 0]]
 
@@ -25,7 +26,7 @@ def test_rules_on_hand_made_traces(trace, ref, strict):
 
 def test_reference_rule_segments_by_statement_and_strict_by_skill_call():
     # Two 1.5 m moves in one statement each: reference sees nothing, strict sees two actions.
-    flight = fly("x, y, z = aw.get_drone_position()\naw.fly_to([x + 1.5, y, z])\naw.fly_to([x + 3, y, z])")
+    flight = rehearse("x, y, z = aw.get_drone_position()\naw.fly_to([x + 1.5, y, z])\naw.fly_to([x + 3, y, z])")
     assert score_flight(flight, [[[3, 0, 0, 0]]], REFERENCE).completeness == 0.0
     strict = score_flight(flight, [[[3, 0, 0, 0]]], STRICT)
     assert strict.actions == [pytest.approx([1.5, 0, 0, 0]), pytest.approx([1.5, 0, 0, 0])]
@@ -33,15 +34,15 @@ def test_reference_rule_segments_by_statement_and_strict_by_skill_call():
 
 
 def test_failed_program_scores_zero_with_its_reason():
-    flight = fly("aw.set_yaw(90)\nimport os")
-    assert flight.error and "only 'import math'" in flight.error
+    flight = rehearse("aw.set_yaw(90)\nimport os")
+    assert "only 'import math'" in str(flight.error)
     assert score_flight(flight, [EXPECTED], REFERENCE).completeness == 0.0
-    flight = fly("aw.set_yaw(90)\nx = 1 / 0")
-    assert "division by zero" in flight.error
+    flight = rehearse("aw.set_yaw(90)\nx = 1 / 0")
+    assert "division by zero" in str(flight.error)
     assert score_flight(flight, [EXPECTED], STRICT).completeness == 0.0
 
 
 def test_alternatives_count_as_correct():
-    flight = Flight([[0, 0, 0, -90]], [[0, 0, 0, -90]], [])
+    flight = rehearse("aw.set_yaw(270)")
     assert not score_flight(flight, [[[0, 0, 0, 90]]], STRICT).success
     assert score_flight(flight, [[[0, 0, 0, 90]], [[0, 0, 0, -90]]], STRICT).success

@@ -4,7 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from ro_slm_ros.evaluation.scoring import RULES, fly, score_flight
+from ro_slm_ros.rehearsal import rehearse
+from ro_slm_ros.scoring import RULES, score_flight
 from ro_slm_ros.evaluation.suites import BUILT_IN, build_suites, load_suite
 
 BENCHMARK = Path(__file__).resolve().parents[2] / "shared" / "benchmark"
@@ -14,7 +15,7 @@ BENCHMARK = Path(__file__).resolve().parents[2] / "shared" / "benchmark"
 def test_reference_programs_score_100_percent_under_both_rules(name):
     _, tasks = load_suite(name)
     for task in tasks:
-        flight = fly(task.reference)
+        flight = rehearse(task.reference)
         for rule in RULES:
             assert score_flight(flight, [task.expected], rule).success, (task.id, rule.name)
 

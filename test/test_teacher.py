@@ -1,7 +1,7 @@
 """The LLM-teacher path over real HTTP to a local llama_cpp.server: mechanics and reject counting."""
 import json
 
-from ro_slm_ros.evaluation.sources import ChatEndpoint
+from ro_slm_ros.chat_endpoint import ChatEndpoint
 from ro_slm_ros.synthesis.programs import verify
 from ro_slm_ros.synthesis.run import SynthConfig, synthesize
 from ro_slm_ros.synthesis.teacher import Teacher, numbers_in, parse_instructions

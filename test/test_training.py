@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from ro_slm_ros.evaluation.sources import ChatEndpoint
+from ro_slm_ros.chat_endpoint import ChatEndpoint
 from ro_slm_ros.synthesis.run import SynthConfig, synthesize
 from ro_slm_ros.training.common import config_help, load_config, parse_overrides
 from ro_slm_ros.training.rewards import PARTIAL_CREDIT, REWARDS, JudgeReward, execution_reward, make_reward
@@ -336,11 +336,16 @@ def test_the_recipe_refuses_a_bad_stage_before_running_anything(tiny, tmp_path):
     assert not (tmp_path / "run").exists()
 
 
-def test_the_shipped_recipe_resolves():
+def test_the_recipes_resolve():
     from ro_slm_ros.training import recipe
 
-    text = recipe.describe(Path(__file__).parent.parent / "config" / "recipe.yaml")
+    config = Path(__file__).parent.parent / "config"
+    text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
+    shipped = recipe.load_recipe(config / "recipe_compositional.yaml")  # make model
+    start = Path(shipped.stages[0]["set"]["init_adapter"])
+    assert (config.parent / start).is_file() and start.suffix == ".gguf"
+    assert "export:" in recipe.describe(config / "recipe_compositional.yaml")
 
 
 def test_export_gives_a_gguf_adapter_that_llama_cpp_runs_like_the_hf_model(tmp_path, tiny):
@@ -356,3 +361,30 @@ def test_export_gives_a_gguf_adapter_that_llama_cpp_runs_like_the_hf_model(tmp_p
     check = report["check_adapter"]
     assert check["n"] == 1 and check["rows"][0]["gguf"]
     assert check["same_actions"] == 1, check["rows"]
+
+
+def test_a_gguf_lora_imports_as_a_peft_adapter_that_exports_back_to_the_same_tensors(tmp_path):
+    import gguf
+    import numpy as np
+
+    from ro_slm_ros.config import load_params, model_choice
+    from ro_slm_ros.training.export import export, import_adapter
+
+    shipped = model_choice(load_params(None)).lora_path
+    adapter = import_adapter(shipped, "", tmp_path / "imported")
+    report = export(adapter, "", tmp_path / "again.lora.gguf", None,
+                    ["Fly 7 m west in the world frame and then 3 m forward in the body frame."], "compact",
+                    max_new_tokens=96)
+    assert report["check_adapter"]["identical"] == 1, report["check_adapter"]["rows"]
+    original = {t.name: np.array(t.data) for t in gguf.GGUFReader(str(shipped)).tensors}
+    again = {t.name: np.array(t.data) for t in gguf.GGUFReader(str(tmp_path / "again.lora.gguf")).tensors}
+    assert original.keys() == again.keys() and len(original) == 420
+    assert all(np.array_equal(original[name], again[name]) for name in original)
+
+
+def test_importing_a_file_that_is_not_a_lora_adapter_fails_clearly(tmp_path):
+    from ro_slm_ros.config import load_params, model_choice
+    from ro_slm_ros.training.export import import_adapter
+
+    with pytest.raises(ValueError, match="not a llama.cpp LoRA adapter"):  # AdapterError is a ValueError
+        import_adapter(model_choice(load_params(None)).path, "", tmp_path / "imported")

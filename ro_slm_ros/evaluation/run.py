@@ -7,8 +7,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from ..rehearsal import rehearse
+from ..scoring import RULES, STRICT, score_flight
 from .plots import plot_flight
-from .scoring import RULES, STRICT, fly, score_flight
 from .sources import CodeSource
 from .suites import LEVELS, load_suite
 
@@ -57,17 +58,18 @@ def _evaluate_task(task, source, run, out, plot, latencies) -> dict:
                 **{rule.name: {"success": False, "completeness": 0.0} for rule in RULES}}
     if generation.total_s:
         latencies.append(generation.timings())
-    flight = fly(generation.code)
+    flight = rehearse(generation.code)
     accepted = [task.expected] + task.alternatives
-    row = {"id": task.id, "level": task.level, "code": generation.code, "error": flight.error}
+    row = {"id": task.id, "level": task.level, "code": generation.code,
+           "error": None if flight.error is None else str(flight.error)}
     for rule in RULES:
         score = score_flight(flight, accepted, rule)
         row[rule.name] = {"success": score.success, "completeness": round(score.completeness, 4)}
     if not row["strict"]["success"] and flight.error is None:
-        row["reason"] = f"flew {[[round(v, 2) for v in a] for a in flight.call_actions]}"
+        row["reason"] = f"flew {[[round(v, 2) for v in a] for a in flight.call_transitions]}"
     details = getattr(source, "last_details", None)
     if details is not None:
-        first = fly(details.pop("first_code"))
+        first = rehearse(details.pop("first_code"))
         details["first_strict_success"] = any(score_flight(first, [e], STRICT).success for e in accepted)
         row["correction"] = details
     if plot and not row["strict"]["success"]:

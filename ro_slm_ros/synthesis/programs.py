@@ -20,11 +20,12 @@ import io
 import tokenize
 from dataclasses import dataclass
 
-from ..evaluation.scoring import fly
+from ..codegen import POSITION, shifted
+from ..contract import NOISELESS_EPSILON
+from ..rehearsal import rehearse
 from .tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step, TakeOff,
                     TaskSpec, Turn, square_leg_headings)
 
-POSITION = "x, y, z = aw.get_drone_position()"
 YAW = "yaw = math.radians(aw.get_yaw())"
 BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), "
                "y + forward * math.sin(yaw) + right * math.cos(yaw), z - up])")
@@ -40,10 +41,6 @@ LEGS_FROM_PREVIOUS = {"repeat": None,
                       "mirror-y": "legs = [(-dx, dy) for dx, dy in legs]",
                       "figure-8 negated": "legs = [(-dx, -dy) for dx, dy in legs]",
                       "figure-8 reversed": "legs = [(dx, dy) for dx, dy in reversed(legs)]"}
-
-
-def _term(base: str, amount: str, sign: int) -> str:
-    return f"{base} + {amount}" if sign > 0 else f"{base} - {amount}"
 
 
 def _signed(amount: str, sign: int) -> str:
@@ -78,7 +75,7 @@ def _body_offset_exprs(move: Move) -> tuple[str, str, str]:
 def _move_lines(move: Move) -> list[str]:
     d = str(move.distance)
     if move.direction in ("up", "down"):
-        return [POSITION, f"aw.fly_to([x, y, {_term('z', d, -1 if move.direction == 'up' else 1)}])"]
+        return [POSITION, f"aw.fly_to([x, y, {shifted('z', d, -1 if move.direction == 'up' else 1)}])"]
     if move.frame == "body":
         return [POSITION, YAW, f"forward, right, up = {', '.join(_body_offset_exprs(move))}", BODY_TARGET]
     if move.angle is not None:  # slanted, in the world frame: the horizontal part on its axis
@@ -95,7 +92,7 @@ def _axis_term(base: str, amount: str, down: bool = False) -> str:
         return base
     negative = amount.startswith("-")
     magnitude = amount[1:] if negative else amount
-    return _term(base, magnitude, (-1 if negative else 1) * (-1 if down else 1))
+    return shifted(base, magnitude, (-1 if negative else 1) * (-1 if down else 1))
 
 
 def _offset_lines(offset: Offset) -> list[str]:
@@ -182,7 +179,7 @@ def _square_lines(square: Square, previous: Square | None) -> list[str]:
 def _turn_lines(turn: Turn) -> list[str]:
     if turn.to is not None:
         return [f"aw.set_yaw({_heading(turn.to)})"]
-    return [f"aw.set_yaw({_term('aw.get_yaw()', f'{abs(turn.by):g}', 1 if turn.by > 0 else -1)})"]
+    return [f"aw.set_yaw({shifted('aw.get_yaw()', f'{abs(turn.by):g}', 1 if turn.by > 0 else -1)})"]
 
 
 def describe(step: Step) -> str:
@@ -406,15 +403,15 @@ class Verification:
 
 def moved_actions(actions: list[list[float]]) -> list[list[float]]:
     """The transitions that changed the pose at all (a turn to the current heading does not)."""
-    return [a for a in actions if any(abs(v) > 1e-6 for v in a)]
+    return [a for a in actions if any(abs(v) > NOISELESS_EPSILON for v in a)]
 
 
 def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3) -> Verification:
     """Run the program on the kinematic simulator; its skill calls must reproduce ``expected`` exactly."""
-    flight = fly(source)
+    flight = rehearse(source)
     if flight.error is not None:
         return Verification(False, f"program failed: {flight.error}")
-    actions = moved_actions(flight.call_actions)
+    actions = moved_actions(flight.call_transitions)
     if len(actions) != len(expected):
         return Verification(False, f"{len(actions)} actions, expected {len(expected)}")
     for index, (action, want) in enumerate(zip(actions, expected)):

@@ -12,7 +12,7 @@ import random
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
-from ..contract import GROUND_Z_M, body_to_world, wrap_delta, wrap_heading
+from ..contract import GROUND_Z_M, NOISELESS_EPSILON, body_to_world, wrap_delta, wrap_heading
 from ..vehicles.kinematic import BENCHMARK_START
 
 START_Z_M = BENCHMARK_START.position[2]
@@ -269,7 +269,7 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
     def turn_to(heading: float) -> None:
         nonlocal yaw
         delta = wrap_delta(heading - yaw)
-        if abs(delta) > 1e-9:
+        if abs(delta) > NOISELESS_EPSILON:
             out.append([0.0, 0.0, 0.0, delta])
         yaw = wrap_heading(heading)
 
@@ -283,7 +283,7 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
     def go_to(point: tuple[float, float, float]) -> None:
         nonlocal x, y, z
         delta = [point[0] - x, point[1] - y, point[2] - z]
-        if any(abs(v) > 1e-9 for v in delta):
+        if any(abs(v) > NOISELESS_EPSILON for v in delta):
             out.append([*delta, 0.0])
         x, y, z = point
 
@@ -406,7 +406,7 @@ class TaskSampler:
             step = self._simple_action(yaw)
             if isinstance(step, Turn):
                 target = step.to if step.to is not None else yaw + step.by
-                if abs(wrap_delta(target - yaw)) < 1e-9:
+                if abs(wrap_delta(target - yaw)) < NOISELESS_EPSILON:
                     continue
                 yaw = wrap_heading(target)
             steps.append(step)
@@ -572,7 +572,7 @@ class TaskSampler:
             return Turn(by=rng.randint(1, 180 // step) * step * rng.choice((1, -1)))
         if kind == "heading":
             heading = float(rng.randrange(8) * 45 if rng.random() < 0.3 else rng.randrange(4) * 90)
-            if abs(wrap_delta(heading - self._yaw(steps))) < 1e-9:
+            if abs(wrap_delta(heading - self._yaw(steps))) < NOISELESS_EPSILON:
                 return None
             return Turn(to=heading, as_heading_number=rng.random() < 0.2)
         if kind == "shape":

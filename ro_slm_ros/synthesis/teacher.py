@@ -17,11 +17,11 @@ import re
 from collections import Counter
 from dataclasses import dataclass, field
 
-from ..evaluation.sources import ChatEndpoint, ChatEndpointError, OpenAISource
-from ..evaluation.suites import Task
-from ..executor import ProgramError, ProgramRejected, SkillError, strip_code_fences
-from ..preflight import PlanRejected, SafetyLimits, check_plan, dry_run
-from ..vehicles.kinematic import BENCHMARK_START
+from ..chat_endpoint import ChatEndpoint, ChatEndpointError, gsce_program
+from ..executor import strip_code_fences
+from ..preflight import PlanRejected, check_plan
+from ..rehearsal import rehearse
+from ..safety import SafetyLimits
 from .decontamination import normalise
 from .programs import moved_actions, strip_comments
 
@@ -114,27 +114,25 @@ class Teacher:
 
     def program(self, instruction: str) -> tuple[str, list[list[float]]] | None:
         """Code from the corrective loop, accepted only if the evaluator agreed and our checks pass."""
-        source = OpenAISource(self.endpoint, temperature=0.0, rounds=self.corrective_rounds,
-                              max_tokens=min(self.max_tokens, 512))
         try:
-            generation = source.generate(Task("teacher", instruction, []), 0)
+            answer = gsce_program(self.endpoint, instruction, temperature=0.0, rounds=self.corrective_rounds,
+                                  max_tokens=min(self.max_tokens, 512))
         except ChatEndpointError as err:
             self._reject("endpoint error", str(err))
             return None
-        if not any(entry.get("accepted") for entry in source.last_transcript):
-            self._reject("corrective loop did not converge", generation.text)
+        if not any(entry.get("accepted") for entry in answer.transcript):
+            self._reject("corrective loop did not converge", answer.text)
             return None
         try:
-            code = strip_comments(strip_code_fences(generation.text) + "\n")
+            code = strip_comments(strip_code_fences(answer.text) + "\n")
         except (SyntaxError, ValueError):
-            self._reject("code does not tokenize", generation.text)
+            self._reject("code does not tokenize", answer.text)
             return None
-        try:
-            plan = dry_run(code, BENCHMARK_START)
-        except (ProgramRejected, ProgramError, SkillError) as err:
-            self._reject("code fails in the simulator", str(err))
+        plan = rehearse(code)
+        if plan.error is not None:
+            self._reject("code fails in the simulator", str(plan.error))
             return None
-        actions = moved_actions([call.transition for call in plan.calls])
+        actions = moved_actions(plan.call_transitions)
         if not actions:
             self._reject("code does not move the drone", code)
             return None

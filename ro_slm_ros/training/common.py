@@ -24,7 +24,7 @@ from ..prompt import chat_messages
 
 T = TypeVar("T")
 IGNORE = -100
-CACHE = Path(os.environ.get("ROSLM_CACHE", Path.home() / ".cache" / "ro_slm_ros"))
+CACHE = params_config.CACHE
 RUN_CONFIG = "roslm_config.json"  # the resolved config, in the run's folder and in each checkpoint
 
 
@@ -262,7 +262,7 @@ def run_files_callback(config, out: Path, curve: str, key: str, title: str, ylim
 
 
 def step_history(log_history: list[dict]) -> list[dict]:
-    """The trainer's per-step log rows (not the end-of-training summary or evaluation rows)."""
+    """The trainer's per-step log rows (not the end-of-training summary or the validation-loss rows)."""
     return [row for row in log_history if "step" in row and ("loss" in row or "reward" in row)]
 
 

@@ -1,5 +1,6 @@
 """``roslm export``: a trained LoRA (or the mean of several) to a GGUF adapter (optionally a merged,
-quantised GGUF), then a check that llama.cpp writes the same programs as the HF model did.
+quantised GGUF), then a check that llama.cpp writes the same programs as the HF model did; and the
+way back, a llama.cpp LoRA GGUF to a PEFT adapter that training can continue.
 
 The converters are llama.cpp's own ``convert_lora_to_gguf.py`` and ``convert_hf_to_gguf.py`` from
 the llama-cpp-python sdist (``scripts/install.sh`` caches it; ``ROSLM_LLAMA_CPP_SDIST`` overrides).
@@ -13,7 +14,7 @@ import sys
 import tarfile
 from pathlib import Path
 
-from ..evaluation.scoring import fly
+from ..rehearsal import rehearse
 from .common import CACHE, base_gguf, hf_base_dir, load_base, prompt_ids
 
 LLAMA_CPP_VERSION = "0.3.36"
@@ -95,6 +96,56 @@ def export_adapter(adapter_dir: Path, base: str, outfile: Path) -> Path:
     return outfile
 
 
+# llama.cpp's names for the Llama linear layers, and PEFT's module paths for the same layers
+GGUF_LORA_MODULES = {"attn_q": "self_attn.q_proj", "attn_k": "self_attn.k_proj", "attn_v": "self_attn.v_proj",
+                     "attn_output": "self_attn.o_proj", "ffn_gate": "mlp.gate_proj", "ffn_up": "mlp.up_proj",
+                     "ffn_down": "mlp.down_proj"}
+
+
+def import_adapter(gguf_lora: Path, base: str, out: Path) -> Path:
+    """A llama.cpp LoRA GGUF (as ``export_adapter`` writes it) as a PEFT adapter folder.
+
+    The converter stores PEFT's ``lora_A`` and ``lora_B`` as they are, with ``alpha`` in the
+    metadata, except that the rows of the query and key ``lora_B`` are permuted into llama.cpp's
+    rotary layout; this undoes that permutation. Exporting the result gives back the same tensors.
+    """
+    import gguf
+    import torch
+    from safetensors.torch import save_file
+
+    from ..merge import AdapterError, lora_pairs, open_adapter
+
+    base_config = json.loads((hf_base_dir(base) / "config.json").read_text())
+    if base_config.get("model_type") != "llama":
+        raise AdapterError(f"importing a GGUF LoRA needs a Llama base, not {base_config.get('model_type')!r}")
+    heads = {"attn_q": base_config["num_attention_heads"],
+             "attn_k": base_config.get("num_key_value_heads", base_config["num_attention_heads"])}
+    pairs, scale = lora_pairs(gguf_lora, open_adapter(gguf_lora), gguf.GGUFReader(str(base_gguf(base))))
+    tensors = {}
+    for name, pair in pairs.items():
+        parts = name.split(".")  # blk.N.attn_q.weight
+        if len(parts) != 4 or parts[2] not in GGUF_LORA_MODULES:
+            raise AdapterError(f"{gguf_lora}: {name} is not a Llama linear layer that PEFT can adapt")
+        b = pair.b
+        if parts[2] in heads:
+            count, rows = heads[parts[2]], b.shape[0]
+            b = b.reshape(count, rows // count // 2, 2, -1).swapaxes(1, 2).reshape(rows, -1)
+        prefix = f"base_model.model.model.layers.{parts[1]}.{GGUF_LORA_MODULES[parts[2]]}"
+        tensors[f"{prefix}.lora_A.weight"] = torch.from_numpy(pair.a.copy())
+        tensors[f"{prefix}.lora_B.weight"] = torch.from_numpy(b.copy())
+    rank = next(iter(pairs.values())).a.shape[0]
+    alpha = scale * rank
+    config = {"peft_type": "LORA", "task_type": "CAUSAL_LM", "r": rank,
+              "lora_alpha": int(alpha) if float(alpha).is_integer() else alpha, "lora_dropout": 0.0, "bias": "none",
+              "target_modules": sorted({GGUF_LORA_MODULES[n.split(".")[2]].split(".")[-1] for n in pairs}),
+              "base_model_name_or_path": str(hf_base_dir(base)), "fan_in_fan_out": False,
+              "inference_mode": True}
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "adapter_config.json").write_text(json.dumps(config, indent=2) + "\n")
+    save_file(tensors, out / "adapter_model.safetensors")
+    return out
+
+
 def export_merged(adapter_dir: Path, base: str, outfile: Path, work: Path, quant: str) -> Path:
     """Merge the LoRA into the base, convert to an f16 GGUF and quantise it (q8_0 or q4_k_m keep the
     fine-tune; q4_1 does not: the LoRA delta is below its step size)."""
@@ -147,7 +198,7 @@ def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, inst
     rows = []
     for instruction, hf_code in zip(instructions, reference):
         gguf_code = model.generate(instruction).code
-        same_actions = fly(hf_code).call_actions == fly(gguf_code).call_actions
+        same_actions = rehearse(hf_code).call_transitions == rehearse(gguf_code).call_transitions
         rows.append({"instruction": instruction, "identical": hf_code.strip() == gguf_code.strip(),
                      "same_actions": same_actions, "hf": hf_code, "gguf": gguf_code})
     return {"n": len(rows), "identical": sum(r["identical"] for r in rows),

@@ -10,16 +10,17 @@ import json
 import re
 from dataclasses import dataclass, field
 
-from ..evaluation.scoring import STRICT, fly, score_flight
-from ..evaluation.sources import ChatEndpoint, ChatEndpointError
+from ..chat_endpoint import ChatEndpoint, ChatEndpointError
 from ..executor import strip_code_fences
+from ..rehearsal import rehearse
+from ..scoring import STRICT, score_flight
 
 PARTIAL_CREDIT = 0.8  # a partial match earns at most this much, so a full match always ranks first
 
 
 def execution_reward(completion: str, expected: list[list[float]]) -> float:
     """1 for a full strict match, PARTIAL_CREDIT x Completeness otherwise, 0 for code that fails."""
-    flight = fly(strip_code_fences(completion))
+    flight = rehearse(strip_code_fences(completion))
     if flight.error is not None:
         return 0.0
     score = score_flight(flight, [expected], STRICT)

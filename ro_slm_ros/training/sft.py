@@ -18,6 +18,7 @@ from pathlib import Path
 
 from .common import (config_digest, use_bf16, encode_pair, last_checkpoint, load_base, on_cpu, pair_of, read_jsonl,
                      run_files_callback, save_config, set_threads, setting, step_history, write_curve)
+from .export import import_adapter
 
 LOSS_TITLE = "SFT loss (assistant tokens)"
 
@@ -34,8 +35,9 @@ class SFTConfig:
     # -- model ---------------------------------------------------------------------------------
     base: str = setting("", "empty: the shipped GGUF base (models/default.yaml); or a GGUF path, "
                             "pip:<package>/<file>, or an HF checkpoint folder or hub id (a larger base)")
-    init_adapter: str = setting("", "continue this PEFT adapter (a later stage; its rank, alpha and "
-                                    "target modules carry over) instead of a fresh LoRA")
+    init_adapter: str = setting("", "continue this adapter instead of a fresh LoRA (its rank, alpha and target "
+                                    "modules carry over): a PEFT folder (a later stage) or a llama.cpp LoRA "
+                                    ".gguf, imported into out/init_adapter")
     rank: int = setting(16, "LoRA rank r")
     alpha: int = setting(32, "LoRA alpha: the update is scaled by alpha / r")
     dropout: float = setting(0.0, "LoRA dropout")
@@ -124,7 +126,10 @@ def model_to_train(config: SFTConfig):
 
     model, tokenizer = load_base(config.base)
     if config.init_adapter:
-        return PeftModel.from_pretrained(model, config.init_adapter, is_trainable=True), tokenizer, None
+        adapter = Path(config.init_adapter)
+        if adapter.suffix == ".gguf":
+            adapter = import_adapter(adapter, config.base, Path(config.out) / "init_adapter")
+        return PeftModel.from_pretrained(model, str(adapter), is_trainable=True), tokenizer, None
     lora = LoraConfig(r=config.rank, lora_alpha=config.alpha, lora_dropout=config.dropout,
                       target_modules=list(config.target_modules), task_type="CAUSAL_LM")
     return model, tokenizer, lora

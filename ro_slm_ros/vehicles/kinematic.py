@@ -1,16 +1,19 @@
-"""Deterministic kinematic vehicle: straight lines at the contract speed, turns at the yaw rate."""
+"""Deterministic kinematic vehicles: straight lines at the contract speed, turns at the yaw rate.
+``SimulatedVehicle`` is the drone, ``SimulatedRover`` the rover (the rover contract's speeds)."""
 from __future__ import annotations
 
 import math
 import threading
 import time
 
+from .. import rover_contract
 from ..contract import (FLY_SPEED_M_S, GROUND_Z_M, TAKEOFF_ALTITUDE_M, VERTICAL_SPEED_M_S,
                         YAW_RATE_DEG_S, wrap_delta, wrap_heading)
 from ..errors import ProgramAborted
-from . import POLL_PERIOD_S, Tolerance, Vehicle, VehicleState
+from . import POLL_PERIOD_S, Robot, Rover, Tolerance, Vehicle, VehicleState
 
 BENCHMARK_START = VehicleState((0.0, 0.0, -10.0), 0.0, True)
+ROVER_START = VehicleState((0.0, 0.0, 0.0), 0.0, False)
 
 
 class KinematicModel:
@@ -23,15 +26,17 @@ class KinematicModel:
         self._target_position: list[float] | None = None
         self._target_yaw: float | None = None
         self._speed = FLY_SPEED_M_S
+        self._yaw_rate = YAW_RATE_DEG_S
 
     def state(self) -> VehicleState:
         return VehicleState.from_pose(*self.position, self.yaw_deg)
 
     def command(self, position: list[float] | None = None, yaw_deg: float | None = None,
-                speed_m_s: float = FLY_SPEED_M_S) -> None:
+                speed_m_s: float = FLY_SPEED_M_S, yaw_rate_deg_s: float = YAW_RATE_DEG_S) -> None:
         self._target_position = list(position) if position is not None else None
         self._target_yaw = wrap_heading(yaw_deg) if yaw_deg is not None else None
         self._speed = speed_m_s
+        self._yaw_rate = yaw_rate_deg_s
 
     def command_takeoff(self) -> bool:
         """Start a take-off; False (and nothing changes) when already airborne."""
@@ -53,7 +58,7 @@ class KinematicModel:
             move = math.dist(self.position, self._target_position) / self._speed
         turn = 0.0
         if self._target_yaw is not None:
-            turn = abs(wrap_delta(self._target_yaw - self.yaw_deg)) / YAW_RATE_DEG_S
+            turn = abs(wrap_delta(self._target_yaw - self.yaw_deg)) / self._yaw_rate
         return max(move, turn)
 
     def step(self, dt: float) -> None:
@@ -68,7 +73,7 @@ class KinematicModel:
                                  for p, t in zip(self.position, self._target_position)]
         if self._target_yaw is not None:
             error = wrap_delta(self._target_yaw - self.yaw_deg)
-            turn = YAW_RATE_DEG_S * dt
+            turn = self._yaw_rate * dt
             self.yaw_deg = self._target_yaw if abs(error) <= turn else wrap_heading(
                 self.yaw_deg + math.copysign(turn, error))
 
@@ -81,8 +86,8 @@ class KinematicModel:
             self.yaw_deg = self._target_yaw
 
 
-class SimulatedVehicle(Vehicle):
-    """In-process vehicle on ``KinematicModel``. ``realtime=False`` completes every skill at once."""
+class KinematicRobot(Robot):
+    """In-process robot on ``KinematicModel``. ``realtime=False`` completes every skill at once."""
 
     def __init__(self, start: VehicleState = BENCHMARK_START, realtime: bool = False,
                  tolerance: Tolerance = Tolerance(position_m=1e-6, yaw_deg=1e-6)):
@@ -97,30 +102,6 @@ class SimulatedVehicle(Vehicle):
     def state(self) -> VehicleState:
         with self._lock:
             return self.model.state()
-
-    def takeoff(self) -> None:
-        with self._lock:
-            started = self.model.command_takeoff()
-        if started:
-            self._complete("take-off")
-
-    def land(self) -> None:
-        self._require_airborne("aw.land()")
-        with self._lock:
-            self.model.command_land()
-        self._complete("landing")
-
-    def fly_to(self, point: list[float]) -> None:
-        self._require_airborne("aw.fly_to()")
-        with self._lock:
-            self.model.command(point, None)
-        self._complete("fly_to")
-
-    def set_yaw(self, deg: float) -> None:
-        self._require_airborne("aw.set_yaw()")
-        with self._lock:
-            self.model.command(None, deg)
-        self._complete("set_yaw")
 
     def hold(self) -> None:
         with self._lock:
@@ -149,3 +130,44 @@ class SimulatedVehicle(Vehicle):
 
     def _record(self) -> None:
         self.trajectory.append((self.model.time_s, *self.model.position, self.model.yaw_deg))
+
+
+class SimulatedVehicle(KinematicRobot, Vehicle):
+    """The drone on ``KinematicModel``."""
+
+    def takeoff(self) -> None:
+        with self._lock:
+            started = self.model.command_takeoff()
+        if started:
+            self._complete("take-off")
+
+    def land(self) -> None:
+        self._require_airborne("aw.land()")
+        with self._lock:
+            self.model.command_land()
+        self._complete("landing")
+
+    def fly_to(self, point: list[float]) -> None:
+        self._require_airborne("aw.fly_to()")
+        with self._lock:
+            self.model.command(point, None)
+        self._complete("fly_to")
+
+    def set_yaw(self, deg: float) -> None:
+        self._require_airborne("aw.set_yaw()")
+        with self._lock:
+            self.model.command(None, deg)
+        self._complete("set_yaw")
+
+
+class SimulatedRover(KinematicRobot, Rover):
+    """The rover on ``KinematicModel``, at the rover contract's speed and turn rate."""
+
+    def __init__(self, start: VehicleState = ROVER_START, realtime: bool = False,
+                 tolerance: Tolerance = Tolerance(position_m=1e-6, yaw_deg=1e-6)):
+        super().__init__(start, realtime, tolerance)
+
+    def _drive(self, target: tuple[float, float, float, float], expected_s: float, what: str) -> None:
+        with self._lock:
+            self.model.command(list(target[:3]), target[3], rover_contract.SPEED_M_S, rover_contract.YAW_RATE_DEG_S)
+        self._complete(what)

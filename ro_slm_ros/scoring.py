@@ -1,6 +1,6 @@
 """Completeness and Success Rate over the vehicle's state transitions.
 
-Two rules score the same flight (one run of the program on the instant kinematic vehicle):
+Two rules score the same flight (one rehearsal of the program from the benchmark start):
 
 * ``reference`` (CLGSCE / Ro-SLM ``evaluate.py``): after each executed statement, the state change
   that statement caused is an action if |dx| > 2 m, |dy| > 2 m, |dz| > 1 m or |dyaw| > 30 deg.
@@ -12,17 +12,15 @@ Two rules score the same flight (one run of the program on the instant kinematic
   5 deg. Completeness = matched / expected; success also needs exactly as many significant actions
   as expected, so extra, missing and reordered actions all fail.
 
-With ``alternatives``, each accepted sequence is scored and the best one counts.
+With ``alternatives``, each accepted sequence is scored and the best one counts. The benchmark
+evaluation and the GRPO execution reward both score with these rules.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..contract import transition, wrap_delta
-from ..errors import SkillError
-from ..executor import ExecutionLimits, Interpreter, ProgramError, ProgramRejected, parse_program
-from ..preflight import SkillRecorder
-from ..vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
+from .contract import wrap_delta
+from .rehearsal import Plan
 
 
 @dataclass(frozen=True)
@@ -48,34 +46,6 @@ STRICT = Rule("strict", (0.5, 0.5, 0.5), 5.0, 0.5, 5.0, forbid_extra=True)
 RULES = (REFERENCE, STRICT)
 
 
-@dataclass
-class Flight:
-    """What one program did: per-statement and per-skill-call transitions, and the flown path."""
-    statement_actions: list[list[float]]
-    call_actions: list[list[float]]
-    trajectory: list[tuple[float, float, float, float, float]]
-    error: str | None = None
-
-
-def fly(source: str, limits: ExecutionLimits = ExecutionLimits()) -> Flight:
-    vehicle = SimulatedVehicle(BENCHMARK_START)
-    recorder = SkillRecorder(vehicle)
-    statement_actions: list[list[float]] = []
-    last = [vehicle.state().pose]
-
-    def after_statement(_) -> None:
-        now = vehicle.state().pose
-        statement_actions.append(transition(last[0], now))
-        last[0] = now
-
-    error = None
-    try:
-        Interpreter(recorder, limits, after_statement=after_statement).run(parse_program(source, limits))
-    except (ProgramRejected, ProgramError, SkillError) as err:
-        error = str(err)
-    return Flight(statement_actions, [call.transition for call in recorder.calls], vehicle.trajectory, error)
-
-
 @dataclass(frozen=True)
 class Score:
     completeness: float
@@ -94,10 +64,10 @@ def score_actions(candidates: list[list[float]], expected: list[list[float]], ru
     return Score(completeness, success, actions)
 
 
-def score_flight(flight: Flight, accepted: list[list[list[float]]], rule: Rule) -> Score:
+def score_flight(flight: Plan, accepted: list[list[list[float]]], rule: Rule) -> Score:
     """Best score over the accepted sequences (expected first, then alternatives); 0 if the program failed."""
     if flight.error is not None:
         return Score(0.0, False, [])
-    candidates = flight.statement_actions if rule is REFERENCE else flight.call_actions
+    candidates = flight.statement_transitions if rule is REFERENCE else flight.call_transitions
     scores = [score_actions(candidates, sequence, rule) for sequence in accepted]
     return max(scores, key=lambda s: (s.success, s.completeness))

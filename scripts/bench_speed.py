@@ -1,0 +1,207 @@
+"""Speed of the node's model against what llama.cpp does on this CPU, in one process and one run.
+
+    .venv/bin/python scripts/bench_speed.py [--n 12] [--threads 2] [--json speed.json]
+
+Configurations: ``raw`` (the base GGUF with no adapter, teacher-forced one token at a time through
+fixed program text, so that it measures llama.cpp's decode alone), ``merged`` (the node's default:
+the adapter merged into the base), ``adapter`` (base + adapter at run time,
+``model.merge_adapter: false``) and ``lookup`` (the merged model drafting ``--lookup-tokens`` tokens
+by prompt lookup, ``model.prompt_lookup_tokens``). Each configuration is loaded in turn, for its load time (for
+``merged``, hashing the base and the adapter to find the cached merge included) and its peak RSS
+(the process's RSS before any model, plus the rise of its peak while this one loads and writes one
+untimed program; that program also puts the system prompt in the KV cache, as in a running node).
+Then each of the first N basic and advanced tasks runs on ``merged``, ``adapter`` and ``lookup``, in
+an order that rotates from task to task, with one raw decode before it, so that a busy machine slows all of them alike.
+A task's time is the node's time to a verified program: ``correction.choose`` with the node's
+settings (generation, pre-flight, the consistency check and any extra candidates).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import statistics
+import time
+from pathlib import Path
+
+from ro_slm_ros import config
+from ro_slm_ros.correction import choose
+from ro_slm_ros.evaluation.suites import load_suite
+from ro_slm_ros.merge import ensure_merged
+from ro_slm_ros.mission import MissionRunner
+from ro_slm_ros.model import LlamaCppModel
+from ro_slm_ros.prompt import chat_messages
+from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
+
+SUITES = ("basic", "advanced")
+NODE_CONFIGS = ("merged", "adapter", "lookup")
+RAW_TOKENS = 128  # about one program of the shipped model
+WARM_UP = "Climb 2 m, then turn right 90 degrees."  # in no suite
+
+
+class RawDecoder:
+    """The base GGUF in plain llama.cpp: a fixed prompt (``prefill``), then, on each ``decode_rate``,
+    fixed program text fed after it one token per decode call, as generation does, without sampling
+    or an adapter."""
+
+    def __init__(self, path: Path, prompt: str, program: str, threads: int, n_ctx: int):
+        from llama_cpp import Llama
+
+        self.model_path = path
+        self.llm = Llama(model_path=str(path), n_threads=threads, n_ctx=n_ctx, verbose=False)
+        self.prompt = self.llm.tokenize(prompt.encode(), add_bos=False, special=True)
+        self.program = self.llm.tokenize(program.encode(), add_bos=False)[:RAW_TOKENS]
+
+    def prefill(self) -> None:
+        self.llm.reset()
+        self.llm.eval(self.prompt)
+
+    def decode_rate(self) -> float:
+        self.llm.n_tokens = len(self.prompt)  # the next eval drops the KV cache after the prompt
+        started = time.perf_counter()
+        for token in self.program:
+            self.llm.eval([token])
+        return len(self.program) / (time.perf_counter() - started)
+
+
+def reset_peak_rss() -> None:
+    with open("/proc/self/clear_refs", "w") as refs:  # "5" resets VmHWM to the current RSS
+        refs.write("5")
+
+
+def rss_mb(key: str) -> float:
+    """``VmRSS`` (now) or ``VmHWM`` (the peak) of this process."""
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith(key + ":"):
+                return int(line.split()[1]) / 1024
+    raise KeyError(key)
+
+
+def p90(values: list[float]) -> float:
+    return statistics.quantiles(values, n=10, method="inclusive")[-1] if len(values) > 1 else values[0]
+
+
+def node_task(model: LlamaCppModel, runner: MissionRunner, params: dict, instruction: str) -> dict:
+    started = time.perf_counter()
+    choice = choose(instruction, model, runner.preflight, config.correction_settings(params))
+    elapsed = time.perf_counter() - started
+    generations = [candidate.generation for candidate in choice.candidates]
+    return {"time_s": elapsed, "verified": choice.chosen is not None, "candidates": len(generations),
+            "completion_tokens": sum(g.completion_tokens for g in generations),
+            "decode_s": sum(g.decode_s for g in generations), "prefill_s": generations[0].prefill_s}
+
+
+def summarise(rows: list[dict]) -> dict:
+    times = [row["time_s"] for row in rows]
+    decode_s = sum(row["decode_s"] for row in rows)
+    return {"n": len(rows), "verified": sum(row["verified"] for row in rows),
+            "median_s": statistics.median(times), "p90_s": p90(times),
+            "decode_tokens_per_s": sum(row["completion_tokens"] for row in rows) / decode_s if decode_s else 0.0,
+            "median_completion_tokens": statistics.median(row["completion_tokens"] for row in rows),
+            "median_prefill_s": statistics.median(row["prefill_s"] for row in rows)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--n", type=int, default=12, help="first N tasks of each suite (default 12)")
+    parser.add_argument("--threads", type=int, help="llama.cpp threads (default: model.n_threads)")
+    parser.add_argument("--params", type=Path, help="ROS params file (default: the shipped config/roslm.yaml)")
+    parser.add_argument("--lookup-tokens", type=int, default=10,
+                        help="prompt-lookup draft length of the lookup configuration (default 10)")
+    parser.add_argument("--json", type=Path, help="also write the figures to this file")
+    args = parser.parse_args()
+
+    params = config.load_params(args.params)
+    if args.threads:
+        params["model.n_threads"] = args.threads
+    choice = config.model_choice(params)
+    if choice.lora_path is None:
+        parser.error("the configured model has no adapter to merge or apply")
+    started = time.perf_counter()
+    built = []
+    ensure_merged(choice.path, choice.lora_path, log=built.append)
+    build_s = time.perf_counter() - started if built else None
+    tasks = {suite: load_suite(suite)[1][:args.n] for suite in SUITES}
+    programs = "\n".join(task.reference for suite in SUITES for task in tasks[suite] if task.reference)
+    raw_prompt = " ".join(message["content"] for message in chat_messages(WARM_UP, choice.prompt_style))
+
+    loaders = {
+        "raw": lambda: RawDecoder(choice.path, raw_prompt, programs, params["model.n_threads"], params["model.n_ctx"]),
+        "merged": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": True})),
+        "adapter": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": False})),
+        "lookup": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": True,
+                                                                    "model.prompt_lookup_tokens": args.lookup_tokens})),
+    }
+    runner = MissionRunner(SimulatedVehicle(BENCHMARK_START), config.safety_limits(params),
+                           config.execution_limits(params))
+    figures: dict = {"machine": {"cpu": _cpu_name(), "cores": os.cpu_count(), "system": platform.platform()},
+                     "threads": params["model.n_threads"], "n": args.n, "merge_build_s": build_s,
+                     "base": str(choice.path), "adapter": str(choice.lora_path), "configs": {}}
+
+    baseline_mb = figures["baseline_rss_mb"] = rss_mb("VmRSS")
+    models = {}
+    for name, load in loaders.items():
+        before_mb = rss_mb("VmRSS")
+        reset_peak_rss()
+        loading = time.perf_counter()
+        models[name] = load()
+        load_s = time.perf_counter() - loading
+        if name == "raw":
+            models[name].prefill()
+            models[name].decode_rate()
+        else:
+            node_task(models[name], runner, params, WARM_UP)
+        figures["configs"][name] = {"file": str(models[name].model_path), "load_s": load_s,
+                                    "peak_rss_mb": baseline_mb + rss_mb("VmHWM") - before_mb}
+
+    raw_rates: list[float] = []
+    rows: dict[str, dict[str, list[dict]]] = {name: {suite: [] for suite in SUITES} for name in NODE_CONFIGS}
+    for suite in SUITES:
+        for number, task in enumerate(tasks[suite]):
+            raw_rates.append(models["raw"].decode_rate())
+            shift = number % len(NODE_CONFIGS)
+            for name in NODE_CONFIGS[shift:] + NODE_CONFIGS[:shift]:
+                rows[name][suite].append(node_task(models[name], runner, params, task.instruction))
+
+    raw_rate = statistics.median(raw_rates)
+    figures["configs"]["raw"]["decode_tokens_per_s"] = raw_rate
+    for name in NODE_CONFIGS:
+        entry = figures["configs"][name]
+        entry["suites"] = {suite: summarise(rows[name][suite]) for suite in SUITES}
+        entry["decode_tokens_per_s"] = summarise(rows[name]["basic"] + rows[name]["advanced"])["decode_tokens_per_s"]
+        entry["decode_ratio_to_raw"] = entry["decode_tokens_per_s"] / raw_rate
+    figures["process_peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+    print(f"{figures['machine']['cpu']}, {figures['machine']['cores']} cores, {figures['threads']} threads, "
+          f"first {args.n} tasks of {' and '.join(SUITES)}, alternated in one run")
+    if build_s is not None:
+        print(f"merged model built first, in {build_s:.1f} s")
+    print(f"{'config':8s} {'load s':>7s} {'peak MB':>8s} {'decode t/s':>10s} {'/ raw':>6s}   "
+          + "   ".join(f"{suite + ' median s':>15s} {'p90 s':>6s} {'verified':>8s} {'tokens':>6s}" for suite in SUITES))
+    for name, entry in figures["configs"].items():
+        line = (f"{name:8s} {entry['load_s']:7.2f} {entry['peak_rss_mb']:8.0f} {entry['decode_tokens_per_s']:10.1f} "
+                f"{entry.get('decode_ratio_to_raw', 1.0):6.2f}")
+        for suite, summary in entry.get("suites", {}).items():
+            line += (f"   {summary['median_s']:15.2f} {summary['p90_s']:6.2f} "
+                     f"{summary['verified']:>3d}/{summary['n']:<4d} {summary['median_completion_tokens']:6.0f}")
+        print(line)
+    print(f"peak MB: the process before any model ({baseline_mb:.0f} MB) plus the configuration's own rise; "
+          f"with all three loaded: {figures['process_peak_rss_mb']:.0f} MB")
+    if args.json:
+        args.json.write_text(json.dumps(figures, indent=2) + "\n")
+        print(f"wrote {args.json}")
+
+
+def _cpu_name() -> str:
+    with open("/proc/cpuinfo") as cpuinfo:
+        for line in cpuinfo:
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    return platform.processor() or "unknown CPU"
+
+
+if __name__ == "__main__":
+    main()
