@@ -272,9 +272,10 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                                                   f"never is (it ends at {GROUND_Z_M - poses[-1][2]:.3g} m)"))
 
     for sentence in sentences:
-        if _SLANTED.search(" ".join(step.text for step in sentence)):
+        words = " ".join(step.text for step in sentence)
+        if _SLANTED.search(words):
             continue  # "climb 20 degrees above horizontal while flying 15 m west": the 15 m is not along west
-        world_frame_named = bool(_WORLD_FRAME.search(" ".join(step.text for step in sentence)))
+        world_frame_named = bool(_WORLD_FRAME.search(words))
         for d, word in (directed for step in sentence for directed in step.said.directed):
             if not any(_close(d, component) for m in moves for component in m.along(word, world_frame_named)):
                 findings.append(Finding("direction", f"the instruction says {d:g} m {word}, but no move in the plan "

@@ -5,7 +5,8 @@ The first program is the model's greedy one. When pre-flight rejects it or the c
 ``temperature``, seeds ``seed + 1``, ``seed + 2``, ...) within ``budget_s``. Among the candidates
 that pass pre-flight with no finding, the action sequence that most of them share is chosen (the
 earliest such candidate on a tie); ``agreement`` is the share of those candidates that fly it.
-With no such candidate there is no choice, and the findings and rejections say why.
+With no such candidate there is no choice, and the findings and rejections say why. Without a check
+(a profile that has none), only the greedy program is drawn, and it is chosen if it passes pre-flight.
 """
 from __future__ import annotations
 
@@ -72,21 +73,25 @@ class Choice:
                 "agreement": round(self.agreement, 3)}
 
 
-def assess(instruction: str, generation: Generation, preflight: Callable[[str], Plan]) -> Candidate:
-    """One drawn program, pre-flighted and checked against the instruction."""
+Check = Callable[[str, Plan], list[Finding]]
+
+
+def assess(instruction: str, generation: Generation, preflight: Callable[[str], Plan],
+           check: Check | None = check) -> Candidate:
+    """One drawn program, pre-flighted and checked against the instruction (if there is a check)."""
     try:
         plan = preflight(generation.code)
     except Rejected as err:
         return Candidate(generation, None, str(err))
-    return Candidate(generation, plan, None, check(instruction, plan))
+    return Candidate(generation, plan, None, check(instruction, plan) if check else [])
 
 
 def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
-           settings: CorrectionSettings) -> Choice:
+           settings: CorrectionSettings, check: Check | None = check) -> Choice:
     """Candidates for ``instruction`` and the one to fly, if any."""
     started = time.monotonic()
-    candidates = [assess(instruction, model.generate(instruction), preflight)]
-    if settings.max_candidates == 0:
+    candidates = [assess(instruction, model.generate(instruction), preflight, check)]
+    if settings.max_candidates == 0 or check is None:
         only = candidates[0]
         return Choice(candidates, only if only.plan is not None else None, 1.0 if only.plan is not None else 0.0)
     if not candidates[0].clean:
@@ -94,7 +99,7 @@ def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
             if time.monotonic() - started >= settings.budget_s:
                 break
             generation = model.generate(instruction, temperature=settings.temperature, seed=settings.seed + number)
-            candidates.append(assess(instruction, generation, preflight))
+            candidates.append(assess(instruction, generation, preflight, check))
     return _select(candidates)
 
 

@@ -3,8 +3,8 @@
 A job is one message from ``roslm/instruction`` or ``roslm/program``. Its states run
 received -> [generating] -> [awaiting_confirmation] -> executing -> done | failed | aborted, or end
 in rejected. An instruction's program is chosen by ``correction.choose`` (self-correction when
-``CorrectionSettings.max_candidates`` > 0), or by ``first_program`` for a profile without a
-consistency check (the rover, for now); a doubtful choice waits for ``confirm(id)`` when
+``CorrectionSettings.max_candidates`` > 0 and the profile has a consistency check; the rover has
+none yet, so its greedy program is the only one); a doubtful choice waits for ``confirm(id)`` when
 ``confirm_on_doubt`` is set. Every message
 handed to ``submit_*`` reaches exactly one terminal state and leaves one audit record, whatever it
 contains. ``JobQueue`` knows nothing of ROS: the node passes it a status publisher, a code
@@ -79,17 +79,6 @@ def text_problem(text: str, what: str) -> str | None:
         if (char < " " or char == "\x7f") and char not in ALLOWED_CONTROL_CHARACTERS:
             return f"{what} contains the control character U+{ord(char):04X} at character {index}"
     return None
-
-
-def first_program(instruction: str, model: CodeModel, preflight: Callable[[str], Plan]) -> Choice:
-    """The greedy program, chosen if it passes pre-flight: no consistency check, no resampling."""
-    generation = model.generate(instruction)
-    try:
-        candidate = Candidate(generation, preflight(generation.code), None)
-    except Rejected as err:
-        candidate = Candidate(generation, None, str(err))
-    passed = candidate.plan is not None
-    return Choice([candidate], candidate if passed else None, 1.0 if passed else 0.0)
 
 
 class AuditLog:
@@ -333,10 +322,8 @@ class JobQueue:
         self._status(job, "generating", "")
         started = time.monotonic()
         try:
-            if self._runner.profile.checks_consistency:
-                choice = choose(job.text, self._model, self._runner.preflight, self._correction)
-            else:
-                choice = first_program(job.text, self._model, self._runner.preflight)
+            choice = choose(job.text, self._model, self._runner.preflight, self._correction,
+                            self._runner.profile.consistency)
         except Exception as err:  # the model library may raise anything
             self._finish(job, "failed", f"generation failed: {err}")
             return None

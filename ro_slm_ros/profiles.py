@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from . import contract, rover_contract
+from . import consistency, contract, rover_contract
 from .contract import SkillApi
 from .prompt import PROMPT_STYLES, ROVER_PROMPT_STYLES
 from .safety import RoverSafetyGuard, RoverSafetyLimits, SafetyGuard, SafetyLimits
@@ -34,8 +34,9 @@ class RobotProfile:
     backends: tuple[str, ...]  # the vehicle.backend values the node accepts
     simulator: Callable[..., Any]  # the simulator node (rclpy Node keyword arguments)
     flies: bool  # hold-or-land after an abort; a ground vehicle just stops
-    # consistency.check reads instructions in the drone's frames; the rover has no check yet.
-    checks_consistency: bool
+    # the instruction-plan check for self-correction; consistency.check reads instructions in the
+    # drone's frames, and the rover has no check yet (None: the greedy program only)
+    consistency: Callable[[str, Any], list] | None
 
 
 def _drone_end_pose(name: str, args: tuple, state: VehicleState) -> Pose:
@@ -60,8 +61,8 @@ def _rover_simulator(**kwargs: Any) -> Any:
 
 DRONE = RobotProfile("drone", contract.API, BENCHMARK_START, SimulatedVehicle, _drone_end_pose,
                      SafetyLimits(), SafetyGuard, PROMPT_STYLES, ("sim", "mavlink"), _drone_simulator,
-                     flies=True, checks_consistency=True)
+                     flies=True, consistency=consistency.check)
 ROVER = RobotProfile("rover", rover_contract.API, ROVER_START, SimulatedRover, _rover_end_pose,
                      RoverSafetyLimits(), RoverSafetyGuard, ROVER_PROMPT_STYLES, ("cmd_vel",), _rover_simulator,
-                     flies=False, checks_consistency=False)
+                     flies=False, consistency=None)
 PROFILES: dict[str, RobotProfile] = {profile.name: profile for profile in (DRONE, ROVER)}

@@ -39,22 +39,32 @@ def worked_examples(examples: tuple[tuple[str, str], ...]) -> str:
     return "\n\n".join(f"Instruction: {instruction}\n```python\n{code}\n```" for instruction, code in examples)
 
 
-def gsce_system_prompt() -> str:
+def _gsce_prompt(robot: str, api: str, movement: str, reference: str, rules: str, conventions: str,
+                 examples: tuple[tuple[str, str], ...]) -> str:
+    """The GSCE-style prompt of one robot: its guidelines, skills, frame rules and worked examples."""
     return (
-        "You write Python programs that fly a multirotor drone through the `aw` object.\n\n"
+        f"You write Python programs that {robot} through the `{api}` object.\n\n"
         "Guidelines:\n"
         "- Reply with one Python code block and nothing else.\n"
-        "- Use only the `aw` skills below, `import math`, arithmetic, lists, `for i in range(n)` and `if`.\n"
+        f"- Use only the `{api}` skills below, `import math`, arithmetic, lists, `for i in range(n)` and `if`.\n"
+        f"{movement}"
+        "- One skill call per action, in the order the instruction gives them.\n\n"
+        f"Skills:\n{reference}\n\n"
+        f"Frames and heading:\n{rules}\n"
+        f"{conventions}\n\n"
+        f"Examples:\n\n{worked_examples(examples)}"
+    )
+
+
+def gsce_system_prompt() -> str:
+    return _gsce_prompt(
+        "fly a multirotor drone", "aw",
         "- The drone is already hovering; do not take off or land unless told to.\n"
         "- Every movement is relative to the drone's current position unless a point is given: read the "
-        "position with aw.get_drone_position() and the heading with aw.get_yaw() before computing a target.\n"
-        "- One skill call per action, in the order the instruction gives them.\n\n"
-        f"Skills:\n{api_reference_markdown()}\n\n"
-        f"Frames and heading:\n{frame_rules()}\n"
+        "position with aw.get_drone_position() and the heading with aw.get_yaw() before computing a target.\n",
+        api_reference_markdown(), frame_rules(),
         "Turning clockwise by a adds a to the heading; counterclockwise subtracts it. "
-        "'Face east' means aw.set_yaw(90).\n\n"
-        f"Examples:\n\n{worked_examples(WORKED_EXAMPLES)}"
-    )
+        "'Face east' means aw.set_yaw(90).", WORKED_EXAMPLES)
 
 
 def compact_system_prompt() -> str:
@@ -82,21 +92,14 @@ ROVER_WORKED_EXAMPLES: tuple[tuple[str, str], ...] = (
 
 
 def rover_gsce_system_prompt() -> str:
-    return (
-        "You write Python programs that drive an omnidirectional ground robot through the `gv` object.\n\n"
-        "Guidelines:\n"
-        "- Reply with one Python code block and nothing else.\n"
-        "- Use only the `gv` skills below, `import math`, arithmetic, lists, `for i in range(n)` and `if`.\n"
+    return _gsce_prompt(
+        "drive an omnidirectional ground robot", "gv",
         "- gv.move is relative to the rover's own frame and keeps the heading: the base can drive "
         "sideways. gv.move_to goes to an absolute point; read the pose with gv.get_pose() first to "
-        "compute one.\n"
-        "- One skill call per action, in the order the instruction gives them.\n\n"
-        f"Skills:\n{rover_contract.api_reference_markdown()}\n\n"
-        f"Frames and heading:\n{rover_contract.frame_rules()}\n"
+        "compute one.\n",
+        rover_contract.api_reference_markdown(), rover_contract.frame_rules(),
         "'Turn left by a' means gv.turn(a), 'turn right by a' means gv.turn(-a). "
-        "'Face north' means gv.turn_to(90).\n\n"
-        f"Examples:\n\n{worked_examples(ROVER_WORKED_EXAMPLES)}"
-    )
+        "'Face north' means gv.turn_to(90).", ROVER_WORKED_EXAMPLES)
 
 
 def rover_compact_system_prompt() -> str:

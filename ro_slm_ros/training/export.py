@@ -115,7 +115,8 @@ def import_adapter(gguf_lora: Path, base: str, out: Path) -> Path:
 
     from ..merge import AdapterError, lora_pairs, open_adapter
 
-    base_config = json.loads((hf_base_dir(base) / "config.json").read_text())
+    base_dir = hf_base_dir(base)
+    base_config = json.loads((base_dir / "config.json").read_text())
     if base_config.get("model_type") != "llama":
         raise AdapterError(f"importing a GGUF LoRA needs a Llama base, not {base_config.get('model_type')!r}")
     heads = {"attn_q": base_config["num_attention_heads"],
@@ -138,7 +139,7 @@ def import_adapter(gguf_lora: Path, base: str, out: Path) -> Path:
     config = {"peft_type": "LORA", "task_type": "CAUSAL_LM", "r": rank,
               "lora_alpha": int(alpha) if float(alpha).is_integer() else alpha, "lora_dropout": 0.0, "bias": "none",
               "target_modules": sorted({GGUF_LORA_MODULES[n.split(".")[2]].split(".")[-1] for n in pairs}),
-              "base_model_name_or_path": str(hf_base_dir(base)), "fan_in_fan_out": False,
+              "base_model_name_or_path": str(base_dir), "fan_in_fan_out": False,
               "inference_mode": True}
     out.mkdir(parents=True, exist_ok=True)
     (out / "adapter_config.json").write_text(json.dumps(config, indent=2) + "\n")
