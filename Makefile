@@ -1,4 +1,4 @@
-.PHONY: setup demo test model
+.PHONY: setup demo test model model-rover
 
 VENV := .venv
 
@@ -20,3 +20,9 @@ test: setup
 RECIPE_OUT ?= runs/compositional
 model: setup
 	$(VENV)/bin/roslm recipe config/recipe_compositional.yaml --out $(RECIPE_OUT)
+
+# The shipped rover adapter (robot.profile rover): rover synthesis and one SFT stage continuing the
+# shipped drone adapter, then export (docs/profiles.md).
+ROVER_RECIPE_OUT ?= runs/rover
+model-rover: setup
+	$(VENV)/bin/roslm recipe config/recipe_rover.yaml --out $(ROVER_RECIPE_OUT)

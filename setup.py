@@ -14,7 +14,7 @@ def shipped_model_files() -> list[tuple[str, list[str]]]:
     The keys are read with a regex, not yaml, so that building needs nothing beyond setuptools.
     A ``pip:`` path or ``null`` names nothing to install; a named file that is missing is an error.
     """
-    named = re.findall(r"""^(?:base|lora):[ \t]*["']?([^"'#\s]+)""",
+    named = re.findall(r"""^[ \t]*(?:base|lora):[ \t]*["']?([^"'#\s]+)""",
                        Path("models/default.yaml").read_text(), flags=re.MULTILINE)
     files = ["models/default.yaml", "models/README.md"]
     files += [path for path in named if not path.startswith("pip:") and path not in ("null", "~")]

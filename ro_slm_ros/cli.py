@@ -7,25 +7,40 @@ import sys
 from pathlib import Path
 
 from . import config
+from .profiles import PROFILES
+from .prompt import ALL_PROMPT_STYLES
 
-SAMPLE_INSTRUCTION = "Turn to face the local east, then fly 4 meters left in the drone's body frame."
-EXPORT_CHECK_INSTRUCTIONS = (
-    "Climb 4 meters, then turn 60 degrees counterclockwise.",
-    "Fly 7 m west in the world frame and then 3 m forward in the body frame.",
-    "Take off and rise 6 m. Fly a 4 m square going north, east, south, then west in world axes.",
-    "Turn to face south, then move diagonally up and to the right at 30 degrees for 8 meters in the body frame.",
-    "Take off, climb 3 m, and fly a 6-metre square by flying forward in the body frame and turning left at each corner.",
-)
+SAMPLE_INSTRUCTIONS = {  # per robot profile, for roslm demo
+    "drone": "Turn to face the local east, then fly 4 meters left in the drone's body frame.",
+    "rover": "Drive 2 meters forward, turn left 90 degrees, then slide 1 meter to the right.",
+}
+EXPORT_CHECK_INSTRUCTIONS = {  # per robot profile
+    "drone": (
+        "Climb 4 meters, then turn 60 degrees counterclockwise.",
+        "Fly 7 m west in the world frame and then 3 m forward in the body frame.",
+        "Take off and rise 6 m. Fly a 4 m square going north, east, south, then west in world axes.",
+        "Turn to face south, then move diagonally up and to the right at 30 degrees for 8 meters in the body frame.",
+        "Take off, climb 3 m, and fly a 6-metre square by flying forward in the body frame and turning left at each "
+        "corner."),
+    "rover": (
+        "Drive 2 m forward, then turn right 90 degrees.",
+        "Slide 1.5 m to the left and go 1 m north.",
+        "Drive a 2 m square, turning left at each corner.",
+        "Face west, then back up 1 m and come back to where you started.",
+        "There is a box ahead: go around it by sliding 1 m right, driving 3 m forward, then sliding 1 m left."),
+}
 
 
 def check(args: argparse.Namespace) -> int:
     from .mission import MissionRunner, Rejected
     from .vehicles import VehicleState
-    from .vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
     params = config.load_params(args.params)
-    start = VehicleState.from_pose(*args.start) if args.start else BENCHMARK_START
-    runner = MissionRunner(SimulatedVehicle(start), config.safety_limits(params), config.execution_limits(params))
+    params["robot.profile"] = args.profile
+    profile = PROFILES[args.profile]
+    start = VehicleState.from_pose(*args.start) if args.start else profile.start
+    runner = MissionRunner(profile.shadow(start), config.safety_limits(params), config.execution_limits(params),
+                           profile=profile)
     limit = runner.limits.max_text_chars
     raw = Path(args.file).read_bytes()
     try:
@@ -47,7 +62,7 @@ def check(args: argparse.Namespace) -> int:
 
 
 def demo(args: argparse.Namespace) -> int:
-    """roslm_sim_vehicle + roslm_node with the shipped model, in one process, on one instruction."""
+    """The profile's simulator + roslm_node with the shipped model, in one process, on one instruction."""
     from std_msgs.msg import String
 
     from .composition import LocalGraph
@@ -56,10 +71,12 @@ def demo(args: argparse.Namespace) -> int:
         if status["source"] != "vehicle":
             print(f"status: {status['state']}: {status['detail']}")
 
-    graph = LocalGraph(on_status=show)
+    overrides = {"robot.profile": args.profile, "vehicle.backend": PROFILES[args.profile].backends[0]}
+    instruction = args.instruction or SAMPLE_INSTRUCTIONS[args.profile]
+    graph = LocalGraph(overrides, on_status=show)
     try:
-        print(f"instruction: {args.instruction}")
-        graph.instructions.publish(String(data=args.instruction))
+        print(f"instruction: {instruction}")
+        graph.instructions.publish(String(data=instruction))
         if not graph.spin_until(lambda: graph.terminal(), args.timeout):
             print("timed out waiting for a terminal status")
             return 1
@@ -81,11 +98,13 @@ def evaluate(args: argparse.Namespace) -> int:
     from .chat_endpoint import ChatEndpoint
     from .evaluation.sources import GgufSource, OpenAISource, ReferenceSource, SelfCorrectingSource
 
+    profile = PROFILES[args.profile]
     if args.source == "reference":
         source = ReferenceSource()
     elif args.source == "gguf":
         from .model import LlamaCppModel
         params = config.load_params(args.params)
+        params["robot.profile"] = profile.name
         if args.model:  # a model of one's own has no adapter unless --lora names one
             params["model.path"], params["model.lora_path"] = args.model, ""
         if args.lora:
@@ -96,12 +115,15 @@ def evaluate(args: argparse.Namespace) -> int:
         if args.max_candidates is not None:
             params["model.max_candidates"] = args.max_candidates
         model = LlamaCppModel.from_params(params)
-        source = (SelfCorrectingSource(model, config.correction_settings(params)) if args.self_correct
+        source = (SelfCorrectingSource(model, config.correction_settings(params), profile) if args.self_correct
                   else GgufSource(model))
+    elif profile is not PROFILES["drone"]:
+        print("error: the openai source (the GSCE baseline) writes drone programs only")
+        return 2
     else:
         endpoint = ChatEndpoint.from_env(args.base_url, args.api_model, args.api_key)
         source = OpenAISource(endpoint, args.temperature, args.corrective_rounds)
-    results = run_evaluation(args.suite, source, args.runs, args.out)
+    results = run_evaluation(args.suite, source, args.runs, args.out, profile=profile)
     for name, summary in results["suites"].items():
         ref, strict = summary["reference_rule"], summary["strict"]
         print(f"{name:22s} n={summary['n']:3d}  reference SR {100 * ref['sr']:5.1f}  C {100 * ref['completeness']:5.1f}"
@@ -173,7 +195,7 @@ def recipe(args: argparse.Namespace) -> int:
 def export(args: argparse.Namespace) -> int:
     from .training.export import export as run_export
 
-    instructions = args.check_instruction or list(EXPORT_CHECK_INSTRUCTIONS)
+    instructions = args.check_instruction or list(EXPORT_CHECK_INSTRUCTIONS[args.profile])
     adapter, sources = args.adapter[0], None
     weights = args.weights or [1.0] * len(args.adapter)
     if len(weights) != len(args.adapter):
@@ -189,7 +211,8 @@ def export(args: argparse.Namespace) -> int:
             return 2
         sources = {"adapters": [str(path) for path in args.adapter], "weights": weights}
         print(f"wrote {adapter}: the mean of {len(args.adapter)} adapters")
-    report = run_export(adapter, args.base, args.out, args.merge, instructions, args.prompt_style, sources)
+    report = run_export(adapter, args.base, args.out, args.merge, instructions, args.prompt_style, sources,
+                        profile=PROFILES[args.profile])
     for key in ("check_adapter", "check_merged"):
         if key in report:
             check = report[key]
@@ -206,17 +229,23 @@ def build_parser() -> argparse.ArgumentParser:
     check_cmd = commands.add_parser("check", help="validate a program and print its planned actions")
     check_cmd.add_argument("file")
     check_cmd.add_argument("--params", type=Path, help="ROS params file (default: the shipped config/roslm.yaml)")
+    check_cmd.add_argument("--profile", choices=tuple(PROFILES), default="drone", help="the robot the program is for")
     check_cmd.add_argument("--start", type=float, nargs=4, metavar=("X", "Y", "Z", "YAW"),
-                           help="start pose, world NED (default: hovering at [0, 0, -10], yaw 0)")
+                           help="start pose: the drone's world NED and yaw clockwise (default: hovering at "
+                                "[0, 0, -10], yaw 0), the rover's odom ENU with Z 0 and yaw counter-clockwise "
+                                "(default: the origin, facing east)")
     check_cmd.set_defaults(run=check)
 
     eval_cmd = commands.add_parser("eval", help="score a code source on benchmark suites")
     eval_cmd.add_argument("--suite", action="append", required=True,
-                          help="basic, advanced, basic_real_world, advanced_real_world, or a JSONL path (repeatable)")
+                          help="a shipped suite (basic, advanced, basic_real_world, advanced_real_world, dev; "
+                               "rover_basic, rover_advanced, rover_dev) or a JSONL path (repeatable)")
     eval_cmd.add_argument("--source", choices=("reference", "gguf", "openai"), default="gguf")
     eval_cmd.add_argument("--model", help="GGUF file (default: the shipped model)")
     eval_cmd.add_argument("--lora", help="GGUF LoRA adapter")
-    eval_cmd.add_argument("--prompt-style", choices=("gsce", "compact"), help="default: the model's own")
+    eval_cmd.add_argument("--prompt-style", choices=tuple(ALL_PROMPT_STYLES), help="default: the model's own")
+    eval_cmd.add_argument("--profile", choices=tuple(PROFILES), default="drone",
+                          help="the robot: its skills, shadow vehicle, scoring scale and shipped model")
     eval_cmd.add_argument("--params", type=Path, help="ROS params file for model settings")
     eval_cmd.add_argument("--runs", type=int, default=1)
     eval_cmd.add_argument("--temperature", type=float, default=0.0)
@@ -267,12 +296,16 @@ def build_parser() -> argparse.ArgumentParser:
     export_cmd.add_argument("--base", default="", help="base GGUF (default: the shipped base)")
     export_cmd.add_argument("--merge", choices=("f16", "q8_0", "q4_k_m"),
                             help="also write a merged standalone GGUF of this type")
-    export_cmd.add_argument("--prompt-style", default="compact")
+    export_cmd.add_argument("--prompt-style", default="compact", choices=tuple(ALL_PROMPT_STYLES))
+    export_cmd.add_argument("--profile", choices=tuple(PROFILES), default="drone",
+                            help="the robot the adapter writes programs for (its check instructions and shadow vehicle)")
     export_cmd.add_argument("--check-instruction", action="append", help="instruction for the HF/GGUF check")
     export_cmd.set_defaults(run=export)
 
     demo_cmd = commands.add_parser("demo", help="fly one instruction through roslm_node on the simulated vehicle")
-    demo_cmd.add_argument("--instruction", default=SAMPLE_INSTRUCTION)
+    demo_cmd.add_argument("--profile", choices=tuple(PROFILES), default="drone",
+                          help="the robot: drone (roslm_sim_vehicle) or rover (roslm_sim_rover)")
+    demo_cmd.add_argument("--instruction", help="default: a sample instruction for the profile")
     demo_cmd.add_argument("--timeout", type=float, default=120.0)
     demo_cmd.set_defaults(run=demo)
     return parser

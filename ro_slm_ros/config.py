@@ -17,6 +17,7 @@ import yaml
 from .correction import CorrectionSettings
 from .executor import ExecutionLimits
 from .profiles import PROFILES
+from .prompt import ALL_PROMPT_STYLES
 from .safety import RoverSafetyLimits, SafetyLimits
 from .vehicles import Tolerance
 
@@ -39,7 +40,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("model.path", "", "GGUF model file; empty means the model that models/default.yaml names"),
     ParamSpec("model.lora_path", "", "GGUF LoRA adapter; empty means none, or models/default.yaml's when model.path is empty"),
     ParamSpec("model.merge_adapter", True, "load the base with the adapter merged into it (Q8_0, built on first use into $ROSLM_CACHE/merged/, by default ~/.cache/ro_slm_ros/merged/), so that no adapter runs at generation time; false applies the adapter at run time"),
-    ParamSpec("model.prompt_style", "", "system prompt: 'gsce' (long, for untuned models) or 'compact' (the fine-tuned format); empty means models/default.yaml's", ("", "gsce", "compact")),
+    ParamSpec("model.prompt_style", "", "system prompt: 'gsce' (long, for untuned models) or 'compact' (the fine-tuned format), 'rover-gsce' or 'rover-compact' under robot.profile rover; empty means models/default.yaml's", ("", *ALL_PROMPT_STYLES)),
     ParamSpec("model.n_threads", 2, "CPU threads for llama.cpp"),
     ParamSpec("model.n_ctx", 2048, "context window in tokens"),
     ParamSpec("model.temperature", 0.0, "sampling temperature; 0 is greedy"),
@@ -140,6 +141,10 @@ def validate(params: dict[str, Any]) -> None:
     if params["vehicle.backend"] not in backends:
         raise ValueError(f"robot.profile {params['robot.profile']!r} needs vehicle.backend in {backends}, "
                          f"got {params['vehicle.backend']!r}")
+    styles = PROFILES[params["robot.profile"]].prompts
+    if params["model.prompt_style"] and params["model.prompt_style"] not in styles:
+        raise ValueError(f"robot.profile {params['robot.profile']!r} needs model.prompt_style in {tuple(styles)} "
+                         f"(or empty), got {params['model.prompt_style']!r}")
 
 
 def safety_limits(params: dict[str, Any]) -> SafetyLimits | RoverSafetyLimits:
@@ -208,14 +213,24 @@ def resolve_model_file(reference: str) -> Path:
     return path if path.is_absolute() else share_dir() / path
 
 
+def shipped_models() -> dict[str, dict[str, Any]]:
+    """``models/default.yaml``: per robot profile, the shipped base, adapter and prompt style."""
+    return yaml.safe_load((share_dir() / "models" / "default.yaml").read_text())
+
+
 def model_choice(params: dict[str, Any]) -> ModelChoice:
-    """The model to load: the parameters, or the shipped ``models/default.yaml`` when model.path is empty."""
+    """The model to load: the parameters, or the one ``models/default.yaml`` ships for
+    ``robot.profile`` when model.path is empty."""
+    profile = params["robot.profile"]
     if params["model.path"]:
         lora = params["model.lora_path"]
+        untuned = next(iter(PROFILES[profile].prompts))  # the profile's long (gsce) prompt
         return ModelChoice(resolve_model_file(params["model.path"]),
                            resolve_model_file(lora) if lora else None,
-                           params["model.prompt_style"] or "gsce", bool(params["model.merge_adapter"]))
-    shipped = yaml.safe_load((share_dir() / "models" / "default.yaml").read_text())
+                           params["model.prompt_style"] or untuned, bool(params["model.merge_adapter"]))
+    shipped = shipped_models().get(profile)
+    if not shipped:
+        raise FileNotFoundError(f"models/default.yaml ships no model for robot.profile {profile!r}; set model.path")
     lora = params["model.lora_path"] or shipped.get("lora")
     return ModelChoice(resolve_model_file(shipped["base"]),
                        resolve_model_file(lora) if lora else None,

@@ -3,9 +3,9 @@
 A job is one message from ``roslm/instruction`` or ``roslm/program``. Its states run
 received -> [generating] -> [awaiting_confirmation] -> executing -> done | failed | aborted, or end
 in rejected. An instruction's program is chosen by ``correction.choose`` (self-correction when
-``CorrectionSettings.max_candidates`` > 0 and the profile has a consistency check; the rover has
-none yet, so its greedy program is the only one); a doubtful choice waits for ``confirm(id)`` when
-``confirm_on_doubt`` is set. Every message
+``CorrectionSettings.max_candidates`` > 0 and the profile has a consistency check: the drone's
+``consistency.check``, the rover's ``rover_consistency.check``); a doubtful choice waits for
+``confirm(id)`` when ``confirm_on_doubt`` is set. Every message
 handed to ``submit_*`` reaches exactly one terminal state and leaves one audit record, whatever it
 contains. ``JobQueue`` knows nothing of ROS: the node passes it a status publisher, a code
 publisher and a logger, and adapts its topics to ``submit_instruction``, ``submit_program`` and

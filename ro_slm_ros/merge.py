@@ -7,7 +7,7 @@ the fine-tune: the adapter's change is smaller than its quantisation step. The m
 ``<cache>/merged/``, named by a hash of the base's and the adapter's bytes, and is written to a
 temporary file and renamed, so that an interrupted build leaves no file that looks finished.
 
-    python -m ro_slm_ros.merge [--base GGUF --lora GGUF]   # models/default.yaml's pair by default
+    python -m ro_slm_ros.merge [--base GGUF --lora GGUF]   # every pair models/default.yaml ships by default
 """
 from __future__ import annotations
 
@@ -184,17 +184,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--base", help="base GGUF (path or pip:<package>/<file>; default: models/default.yaml's)")
     parser.add_argument("--lora", help="GGUF LoRA adapter (default: models/default.yaml's)")
     args = parser.parse_args(argv)
-    shipped = config.model_choice(config.DEFAULTS)
-    base = config.resolve_model_file(args.base) if args.base else shipped.path
-    adapter = config.resolve_model_file(args.lora) if args.lora else shipped.lora_path
-    if adapter is None:
+    if args.base or args.lora:
+        shipped = config.model_choice(config.DEFAULTS)
+        pairs = [(config.resolve_model_file(args.base) if args.base else shipped.path,
+                  config.resolve_model_file(args.lora) if args.lora else shipped.lora_path)]
+    else:  # every robot profile's shipped pair
+        pairs = [(config.resolve_model_file(entry["base"]), config.resolve_model_file(entry["lora"]))
+                 for entry in config.shipped_models().values() if entry.get("lora")]
+    if not pairs or any(adapter is None for _, adapter in pairs):
         parser.error("no adapter: models/default.yaml names none and --lora is not given")
-    try:
-        path = ensure_merged(base, adapter, log=print)
-    except (AdapterError, FileNotFoundError) as err:
-        print(f"error: {err}")
-        return 1
-    print(f"merged model: {path} ({path.stat().st_size / 1e6:.0f} MB)")
+    for base, adapter in pairs:
+        try:
+            path = ensure_merged(base, adapter, log=print)
+        except (AdapterError, FileNotFoundError) as err:
+            print(f"error: {err}")
+            return 1
+        print(f"merged model: {path} ({path.stat().st_size / 1e6:.0f} MB)")
     return 0
 
 

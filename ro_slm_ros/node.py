@@ -126,10 +126,6 @@ class RoslmNode(Node):
                              self.params["vehicle.skill_timeout_margin_s"])
 
     def _load_model(self) -> CodeModel:
-        if self.profile.name != "drone":
-            # LlamaCppModel prompts with the drone's contract, and no model is trained for another yet.
-            raise RuntimeError(f"no code model for robot.profile {self.profile.name!r} yet; programs on "
-                               "roslm/program still run")
         model = LlamaCppModel.from_params(self.params)
         self.get_logger().info(f"loaded {model.model_path.name}"
                                + (f" with adapter {model.lora_path.name}" if model.lora_path else ""))

@@ -11,9 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from . import consistency, contract, rover_contract
+from . import consistency, contract, rover_consistency, rover_contract
 from .contract import SkillApi
 from .prompt import PROMPT_STYLES, ROVER_PROMPT_STYLES
+from .scoring import ROVER_RULES, RULES, Rule
 from .safety import RoverSafetyGuard, RoverSafetyLimits, SafetyGuard, SafetyLimits
 from .vehicles import Robot, VehicleState
 from .vehicles.kinematic import BENCHMARK_START, ROVER_START, SimulatedRover, SimulatedVehicle
@@ -31,12 +32,13 @@ class RobotProfile:
     limits: SafetyLimits | RoverSafetyLimits  # the defaults
     guard: Callable[[Robot, Any], Any]  # the per-command safety check in front of the backend
     prompts: dict[str, Callable[[], str]]
+    tuned_prompt: str  # the style of ``prompts`` that fine-tuned models are trained and run with
     backends: tuple[str, ...]  # the vehicle.backend values the node accepts
     simulator: Callable[..., Any]  # the simulator node (rclpy Node keyword arguments)
     flies: bool  # hold-or-land after an abort; a ground vehicle just stops
-    # the instruction-plan check for self-correction; consistency.check reads instructions in the
-    # drone's frames, and the rover has no check yet (None: the greedy program only)
+    # the instruction-plan check for self-correction (None: the greedy program only)
     consistency: Callable[[str, Any], list] | None
+    rules: tuple[Rule, Rule]  # the reference and strict scoring rules at the robot's scale
 
 
 def _drone_end_pose(name: str, args: tuple, state: VehicleState) -> Pose:
@@ -60,9 +62,9 @@ def _rover_simulator(**kwargs: Any) -> Any:
 
 
 DRONE = RobotProfile("drone", contract.API, BENCHMARK_START, SimulatedVehicle, _drone_end_pose,
-                     SafetyLimits(), SafetyGuard, PROMPT_STYLES, ("sim", "mavlink"), _drone_simulator,
-                     flies=True, consistency=consistency.check)
+                     SafetyLimits(), SafetyGuard, PROMPT_STYLES, "compact", ("sim", "mavlink"), _drone_simulator,
+                     flies=True, consistency=consistency.check, rules=RULES)
 ROVER = RobotProfile("rover", rover_contract.API, ROVER_START, SimulatedRover, _rover_end_pose,
-                     RoverSafetyLimits(), RoverSafetyGuard, ROVER_PROMPT_STYLES, ("cmd_vel",), _rover_simulator,
-                     flies=False, consistency=None)
+                     RoverSafetyLimits(), RoverSafetyGuard, ROVER_PROMPT_STYLES, "rover-compact", ("cmd_vel",),
+                     _rover_simulator, flies=False, consistency=rover_consistency.check, rules=ROVER_RULES)
 PROFILES: dict[str, RobotProfile] = {profile.name: profile for profile in (DRONE, ROVER)}

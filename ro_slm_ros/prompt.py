@@ -1,9 +1,10 @@
 """System prompts, built from the skill contracts: ``PROMPT_STYLES`` for the drone,
 ``ROVER_PROMPT_STYLES`` for the rover (``profiles.py`` gives each profile its own).
 
-* ``gsce``: the long prompt in the style of the GSCE baseline (guidelines, the skill API, frame and
-  yaw rules with the body-to-world transform, worked examples), for untuned or large models.
-* ``compact``: the short prompt that the fine-tuned models are trained and run with.
+* ``gsce`` (``rover-gsce``): the long prompt in the style of the GSCE baseline (guidelines, the
+  skill API, frame and yaw rules with the body-to-world transform, worked examples), for untuned or
+  large models.
+* ``compact`` (``rover-compact``): the short prompt that the fine-tuned models are trained and run with.
 """
 from __future__ import annotations
 
@@ -106,12 +107,14 @@ def rover_compact_system_prompt() -> str:
     return "Write a Python program for the rover API `gv` (odom frame ENU, yaw counter-clockwise from east)."
 
 
-ROVER_PROMPT_STYLES = {"gsce": rover_gsce_system_prompt, "compact": rover_compact_system_prompt}
+ROVER_PROMPT_STYLES = {"rover-gsce": rover_gsce_system_prompt, "rover-compact": rover_compact_system_prompt}
+# Every style by its name; a name belongs to one profile (profiles.py gives each its own)
+ALL_PROMPT_STYLES = {**PROMPT_STYLES, **ROVER_PROMPT_STYLES}
 
 
 def chat_messages(instruction: str, style: str,
-                  styles: dict[str, Callable[[], str]] = PROMPT_STYLES) -> list[dict[str, str]]:
-    """The chat for ``instruction`` under prompt ``style`` of a profile's ``styles``."""
+                  styles: dict[str, Callable[[], str]] = ALL_PROMPT_STYLES) -> list[dict[str, str]]:
+    """The chat for ``instruction`` under prompt ``style`` (of a profile's ``styles``, if given)."""
     if style not in styles:
         raise ValueError(f"unknown prompt style {style!r}; choose from {sorted(styles)}")
     return [{"role": "system", "content": styles[style]()},

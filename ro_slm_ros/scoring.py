@@ -13,14 +13,19 @@ Two rules score the same flight (one rehearsal of the program from the benchmark
   as expected, so extra, missing and reordered actions all fail.
 
 With ``alternatives``, each accepted sequence is scored and the best one counts. The benchmark
-evaluation and the GRPO execution reward both score with these rules.
+evaluation and the GRPO execution reward both score with these rules. The rover profile scores with
+the same two rules at its own scale (``ROVER_RULES``: significant above 0.25 m / 30 deg and matched
+within 0.2 m / 6 deg; strict 0.1 m / 5 deg).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .contract import wrap_delta
-from .rehearsal import Plan
+
+if TYPE_CHECKING:  # rehearsal imports the profiles, which carry these rules
+    from .rehearsal import Plan
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,11 @@ class Rule:
 REFERENCE = Rule("reference", (2.0, 2.0, 1.0), 30.0, 1.5, 6.0, forbid_extra=False)
 STRICT = Rule("strict", (0.5, 0.5, 0.5), 5.0, 0.5, 5.0, forbid_extra=True)
 RULES = (REFERENCE, STRICT)
+# The same two rules at the rover's scale: its legs are 0.5-4 m where the drone's are 2-20 m, so the
+# distances shrink; the angles stay.
+ROVER_REFERENCE = Rule("reference", (0.25, 0.25, 0.25), 30.0, 0.2, 6.0, forbid_extra=False)
+ROVER_STRICT = Rule("strict", (0.1, 0.1, 0.1), 5.0, 0.1, 5.0, forbid_extra=True)
+ROVER_RULES = (ROVER_REFERENCE, ROVER_STRICT)
 
 
 @dataclass(frozen=True)
@@ -68,6 +78,6 @@ def score_flight(flight: Plan, accepted: list[list[list[float]]], rule: Rule) ->
     """Best score over the accepted sequences (expected first, then alternatives); 0 if the program failed."""
     if flight.error is not None:
         return Score(0.0, False, [])
-    candidates = flight.statement_transitions if rule is REFERENCE else flight.call_transitions
+    candidates = flight.statement_transitions if rule.name == "reference" else flight.call_transitions
     scores = [score_actions(candidates, sequence, rule) for sequence in accepted]
     return max(scores, key=lambda s: (s.success, s.completeness))

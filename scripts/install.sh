@@ -52,7 +52,7 @@ if [[ ! -f "$sdist_dir/llama_cpp_python-$LLAMA_CPP_VERSION.tar.gz" ]]; then
   "${pip[@]}" download -q --no-deps --no-binary :all: "llama-cpp-python==$LLAMA_CPP_VERSION" -d "$sdist_dir"
 fi
 
-# The shipped adapter merged into the base (Q8_0, numpy + gguf-py), cached under
+# The shipped adapters (one per robot profile) merged into the base (Q8_0, numpy + gguf-py), cached under
 # ${ROSLM_CACHE:-~/.cache/ro_slm_ros}/merged/ by a hash of both files; the node loads it by default.
 .venv/bin/python -m ro_slm_ros.merge
 echo "ready: .venv"

@@ -37,3 +37,10 @@ def test_export_refuses_weights_that_do_not_match_the_adapters(tmp_path):
     assert result.returncode == 2
     assert "1 weights for 2 adapters" in result.stderr
     assert not (tmp_path / "mean.gguf").exists()
+
+
+def test_check_plans_a_rover_program_under_the_rover_profile(tmp_path):
+    result = check(tmp_path, "gv.move(2, 0)\ngv.turn(90)\n", "--profile", "rover")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "ACCEPTED: 2 actions" in result.stdout and "dx=+2.00" in result.stdout and "dyaw=+90.0" in result.stdout
+    assert check(tmp_path, "gv.move(2, 0)\n").returncode == 1  # a gv program is not a drone program

@@ -85,7 +85,7 @@ def test_the_rover_prompt_lists_every_skill_and_its_examples_do_what_they_say():
     assert plan_of(square).actions == [[1.5, 0, 0, 0], [0, 0, 0, 90], [0, 1.5, 0, 0], [0, 0, 0, 90],
                                        [-1.5, 0, 0, 0], [0, 0, 0, 90], [0, -1.5, 0, 0], [0, 0, 0, 90]]
     assert plan_of(out_and_back).actions == [[2, 0, 0, 0], [0, -1, 0, 0], [-2, 1, 0, 0], [0, 0, 0, 90]]
-    assert prompt.chat_messages("go", "compact", ROVER.prompts)[0]["content"] == prompt.rover_compact_system_prompt()
+    assert prompt.chat_messages("go", "rover-compact", ROVER.prompts)[0]["content"] == prompt.rover_compact_system_prompt()
 
 
 @pytest.mark.parametrize("program, limits, reason", [
@@ -231,14 +231,19 @@ def test_lost_odometry_stops_the_rover_and_fails_the_program(rover_graph):
     graph.executor.add_node(graph.sim)
 
 
-def test_without_a_rover_model_instructions_fail_and_programs_still_drive(rover_graph):
+def test_the_shipped_rover_model_drives_an_instruction_end_to_end(rover_graph):
+    """The real GGUF rover model (models/default.yaml's rover entry, merged at first use) writes the
+    program; the node checks it and drives roslm_sim_rover."""
     graph = rover_graph()
-    graph.instructions.publish(String(data="Drive 1 m forward."))
-    graph.programs.publish(String(data="gv.turn(45)"))
-    finals = {f["source"]: f for f in graph.wait_terminal(2, 20.0)}
-    first, second = finals["instruction"], finals["program"]
-    assert first["state"] == "failed" and "no code model for robot.profile 'rover'" in first["detail"]
-    assert second["state"] == "done" and graph.pose()[2] == pytest.approx(45, abs=3)
+    graph.instructions.publish(String(data="Drive 1 m forward, then turn left 90 degrees."))
+    finals = graph.wait_terminal(1, 240.0)  # the first instruction loads the model (merging it if uncached)
+    assert finals, graph.statuses
+    final = finals[0]
+    assert final["state"] == "done", final
+    assert graph.code and "gv." in graph.code[0] and "aw." not in graph.code[0]
+    graph.spin_until(lambda: False, 0.3)
+    x, y, yaw = graph.pose()
+    assert (x, y) == pytest.approx((1.0, 0.0), abs=0.1) and yaw == pytest.approx(90, abs=1.5)
 
 
 def test_the_sim_rover_publishes_odometry_at_20_hz_or_more():
@@ -263,3 +268,16 @@ def test_the_sim_rover_publishes_odometry_at_20_hz_or_more():
         sim.destroy_node()
     finally:
         rclpy.shutdown(context=context)
+
+
+def test_the_rover_profile_loads_its_shipped_model_and_refuses_a_drone_prompt():
+    params = config.load_params(None)
+    params.update({"robot.profile": "rover", "vehicle.backend": "cmd_vel"})
+    choice = config.model_choice(params)
+    assert choice.lora_path.name == "ro-slm-smollm2-135m-rover.lora.gguf" and choice.lora_path.is_file()
+    assert choice.prompt_style == "rover-compact"
+    config.validate(params)
+    params["model.prompt_style"] = "compact"
+    with pytest.raises(ValueError, match="rover-compact"):
+        config.validate(params)
+    assert config.model_choice(config.load_params(None)).prompt_style == "compact"  # the drone's is unchanged

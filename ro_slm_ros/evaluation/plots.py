@@ -8,11 +8,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ..vehicles.kinematic import BENCHMARK_START  # noqa: E402
-
-
-def expected_path(transitions: list[list[float]]) -> list[tuple[float, float, float]]:
-    x, y, z = BENCHMARK_START.position
+def expected_path(transitions: list[list[float]], start: tuple[float, float, float]) -> list[tuple[float, float, float]]:
+    x, y, z = start
     path = [(x, y, z)]
     for dx, dy, dz, _ in transitions:
         x, y, z = x + dx, y + dy, z + dz
@@ -32,10 +29,13 @@ def _square_limits(axes, xs: list[float], ys: list[float]) -> None:
     axes.set_aspect("equal")
 
 
-def plot_flight(flight, task, path: Path) -> Path:
+def plot_flight(flight, task, path: Path, enu: bool = False) -> Path:
+    """``enu``: positions are (east, north, up), as the rover's odom; otherwise NED, as the drone's."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    expected = expected_path(task.expected)
+    expected = expected_path(task.expected, flight.start.position)
     flown = [(p[1], p[2], p[3]) for p in flight.trajectory]
+    if enu:  # to (north, east, down), the axes drawn below
+        expected, flown = ([(p[1], p[0], -p[2]) for p in points] for points in (expected, flown))
     figure, (top, side) = plt.subplots(1, 2, figsize=(10, 4.5))
     for points, style, label in ((expected, "o--", "expected"), (flown, ".-", "flown")):
         top.plot([p[1] for p in points], [p[0] for p in points], style, label=label)

@@ -7,8 +7,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from ..profiles import DRONE, RobotProfile
 from ..rehearsal import rehearse
-from ..scoring import RULES, STRICT, score_flight
+from ..scoring import RULES, score_flight
 from .plots import plot_flight
 from .sources import CodeSource
 from .suites import LEVELS, load_suite
@@ -19,19 +20,22 @@ PAPER_LLAMA_8B = {  # Ro-SLM paper, Llama-3.1-8B fine-tuned: (SR %, Completeness
 }
 
 
-def evaluate(suite_names: list[str], source: CodeSource, runs: int, out: Path, plot_failures: bool = True) -> dict:
+def evaluate(suite_names: list[str], source: CodeSource, runs: int, out: Path, plot_failures: bool = True,
+             profile: RobotProfile = DRONE) -> dict:
+    """Programs are rehearsed on ``profile``'s shadow vehicle from its start and scored with its rules."""
     out.mkdir(parents=True, exist_ok=True)
     suites = [load_suite(name) for name in suite_names]
     total = sum(len(tasks) for _, tasks in suites) * runs
     latencies: list[dict] = []
-    results: dict = {"suites": {}, "source": source.describe(), "runs": runs}
+    results: dict = {"suites": {}, "source": source.describe(), "runs": runs, "profile": profile.name}
     with tqdm(total=total, desc="eval", unit="task") as progress:
         for name, tasks in suites:
             per_run = []
             for run in range(runs):
                 rows = []
                 for task in tasks:
-                    rows.append(_evaluate_task(task, source, run, out, plot_failures and run == 0, latencies))
+                    rows.append(_evaluate_task(task, source, run, out, plot_failures and run == 0, latencies,
+                                               profile))
                     progress.update()
                 per_run.append(rows)
             results["suites"][name] = _summarise(per_run)
@@ -50,7 +54,7 @@ def evaluate(suite_names: list[str], source: CodeSource, runs: int, out: Path, p
     return results
 
 
-def _evaluate_task(task, source, run, out, plot, latencies) -> dict:
+def _evaluate_task(task, source, run, out, plot, latencies, profile: RobotProfile) -> dict:
     try:
         generation = source.generate(task, run)
     except Exception as err:  # a source failure scores 0 and is reported, never stops the run
@@ -58,22 +62,23 @@ def _evaluate_task(task, source, run, out, plot, latencies) -> dict:
                 **{rule.name: {"success": False, "completeness": 0.0} for rule in RULES}}
     if generation.total_s:
         latencies.append(generation.timings())
-    flight = rehearse(generation.code)
+    flight = rehearse(generation.code, profile=profile)
     accepted = [task.expected] + task.alternatives
     row = {"id": task.id, "level": task.level, "code": generation.code,
            "error": None if flight.error is None else str(flight.error)}
-    for rule in RULES:
+    for rule in profile.rules:
         score = score_flight(flight, accepted, rule)
         row[rule.name] = {"success": score.success, "completeness": round(score.completeness, 4)}
     if not row["strict"]["success"] and flight.error is None:
         row["reason"] = f"flew {[[round(v, 2) for v in a] for a in flight.call_transitions]}"
     details = getattr(source, "last_details", None)
     if details is not None:
-        first = rehearse(details.pop("first_code"))
-        details["first_strict_success"] = any(score_flight(first, [e], STRICT).success for e in accepted)
+        first = rehearse(details.pop("first_code"), profile=profile)
+        details["first_strict_success"] = any(score_flight(first, [e], profile.rules[1]).success for e in accepted)
         row["correction"] = details
     if plot and not row["strict"]["success"]:
-        row["plot"] = str(plot_flight(flight, task, out / "plots" / f"{task.id}.png").relative_to(out))
+        row["plot"] = str(plot_flight(flight, task, out / "plots" / f"{task.id}.png", enu=not profile.flies)
+                          .relative_to(out))
     return row
 
 

@@ -9,7 +9,7 @@ from ..chat_endpoint import ChatEndpoint, gsce_program
 from ..correction import CorrectionSettings, choose
 from ..mission import MissionRunner
 from ..model import Generation, LlamaCppModel
-from ..vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
+from ..profiles import DRONE, RobotProfile
 from .suites import Task
 
 
@@ -49,19 +49,21 @@ class GgufSource:
 
 
 class SelfCorrectingSource:
-    """A GGUF model with the node's self-correction (``correction.choose``), pre-flight from the
-    suites' start pose. ``last_details`` describes the candidates of the latest task."""
+    """A GGUF model with the node's self-correction (``correction.choose`` with ``profile``'s
+    consistency check), pre-flight from the suites' start pose. ``last_details`` describes the
+    candidates of the latest task."""
     name = "gguf"
 
-    def __init__(self, model: LlamaCppModel, settings: CorrectionSettings):
+    def __init__(self, model: LlamaCppModel, settings: CorrectionSettings, profile: RobotProfile = DRONE):
         self.model = model
         self.settings = settings
-        self._runner = MissionRunner(SimulatedVehicle(BENCHMARK_START))
+        self.profile = profile
+        self._runner = MissionRunner(profile.shadow(profile.start), profile=profile)
         self.last_details: dict | None = None
 
     def generate(self, task: Task, run: int) -> Generation:
         started = time.monotonic()
-        choice = choose(task.instruction, self.model, self._runner.preflight, self.settings)
+        choice = choose(task.instruction, self.model, self._runner.preflight, self.settings, self.profile.consistency)
         first = choice.candidates[0].generation
         self.last_details = {**choice.to_dict(), "rejected": choice.chosen is None, "first_code": first.code,
                              "candidate_codes": [c.generation.code for c in choice.candidates],

@@ -70,16 +70,20 @@ def suites_dir() -> Path:
 
 
 def load_suite(name_or_path: str) -> tuple[str, list[Task]]:
-    """A built-in suite by name, or a JSONL file by path. Returns (name, tasks)."""
-    path = suites_dir() / f"{name_or_path}.jsonl" if name_or_path in BUILT_IN else Path(name_or_path)
+    """A shipped suite by name (``suites/<name>.jsonl``: the four benchmark suites, ``dev``, the rover
+    suites), or a JSONL file by path. Returns (name, tasks)."""
+    shipped = suites_dir() / f"{name_or_path}.jsonl"
+    named = "/" not in name_or_path and not name_or_path.endswith(".jsonl") and shipped.is_file()
+    path = shipped if named else Path(name_or_path)
     if not path.is_file():
-        raise FileNotFoundError(f"no suite '{name_or_path}' (built-in: {', '.join(BUILT_IN)})")
+        raise FileNotFoundError(f"no suite '{name_or_path}' (shipped: "
+                                f"{', '.join(sorted(p.stem for p in suites_dir().glob('*.jsonl')))})")
     tasks = [Task.from_dict(json.loads(line), f"{path}:{number}")
              for number, line in enumerate(path.read_text().splitlines(), start=1) if line.strip()]
     ids = [task.id for task in tasks]
     if len(set(ids)) != len(ids):
         raise ValueError(f"{path}: task ids are not unique")
-    return (name_or_path if name_or_path in BUILT_IN else path.stem), tasks
+    return (name_or_path if named else path.stem), tasks
 
 
 def read_ground_truth(path: Path) -> list[list[list[float]]]:

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 from ..codegen import POSITION, shifted
 from ..contract import NOISELESS_EPSILON
+from ..profiles import DRONE, RobotProfile
 from ..rehearsal import rehearse
 from .tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step, TakeOff,
                     TaskSpec, Turn, square_leg_headings)
@@ -406,9 +407,10 @@ def moved_actions(actions: list[list[float]]) -> list[list[float]]:
     return [a for a in actions if any(abs(v) > NOISELESS_EPSILON for v in a)]
 
 
-def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3) -> Verification:
-    """Run the program on the kinematic simulator; its skill calls must reproduce ``expected`` exactly."""
-    flight = rehearse(source)
+def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3,
+           profile: RobotProfile = DRONE) -> Verification:
+    """Run the program on ``profile``'s shadow vehicle; its skill calls must reproduce ``expected`` exactly."""
+    flight = rehearse(source, profile=profile)
     if flight.error is not None:
         return Verification(False, f"program failed: {flight.error}")
     actions = moved_actions(flight.call_transitions)

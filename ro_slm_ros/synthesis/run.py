@@ -17,14 +17,15 @@ from tqdm import tqdm
 
 from ..config import settings_dataclass, share_dir
 from ..evaluation.suites import BUILT_IN, load_suite
+from ..profiles import PROFILES
 from ..prompt import chat_messages
+from . import rover
 from .decontamination import Decontaminator
 from .language import NUMBER_WORDS, Composer, Realiser
 from .programs import PROGRAM_STYLES, verified_program
 from .teacher import Teacher
 from .tasks import MIN_ALTITUDE_M, SamplerConfig, TaskSampler, TaskSpec, plan_key
 
-PROMPT_STYLE = "compact"
 log = logging.getLogger(__name__)
 
 
@@ -47,7 +48,10 @@ class SynthConfig:
     # "blocks": one block of code per step (loops for squares, shapes and repetitions); "table":
     # one literal table of steps and the same fixed loop for every program (programs.TABLE_LOOP)
     program_style: str = "blocks"
+    # "drone" (the aw tasks above) or "rover" (synthesis/rover.py: gv tasks, drawn by ``rover``)
+    profile: str = "drone"
     sampler: SamplerConfig = field(default_factory=SamplerConfig)
+    rover: rover.RoverSamplerConfig = field(default_factory=rover.RoverSamplerConfig)
 
     @staticmethod
     def load(path: Path | None, overrides: dict[str, Any] | None = None) -> "SynthConfig":
@@ -55,6 +59,13 @@ class SynthConfig:
         raw = yaml.safe_load(Path(path).read_text()) if path else {}
         raw = raw or {}
         sampler_raw = raw.pop("sampler", {}) or {}
+        rover_raw = raw.pop("rover", {}) or {}
+        for key in ("steps", "kinds"):
+            if key in rover_raw:
+                rover_raw[key] = {int(k) if key == "steps" else k: v for k, v in rover_raw[key].items()}
+        for key in ("distances_m", "turns_deg"):
+            if key in rover_raw:
+                rover_raw[key] = tuple(float(v) for v in rover_raw[key])
         for key, value in (overrides or {}).items():
             section, _, name = key.partition(".")
             if section == "sampler" and name:
@@ -74,7 +85,10 @@ class SynthConfig:
             if key in sampler_raw:
                 sampler_raw[key] = tuple(sampler_raw[key])
         sampler = settings_dataclass(SamplerConfig, sampler_raw, "synthesis sampler")
-        config = settings_dataclass(SynthConfig, {**raw, "sampler": sampler}, "synthesis")
+        rover_sampler = settings_dataclass(rover.RoverSamplerConfig, rover_raw, "rover sampler")
+        config = settings_dataclass(SynthConfig, {**raw, "sampler": sampler, "rover": rover_sampler}, "synthesis")
+        if config.profile not in ("drone", "rover"):
+            raise ValueError(f"unknown profile {config.profile!r}; synthesis knows 'drone' and 'rover'")
         if config.program_style not in PROGRAM_STYLES:
             raise ValueError(f"unknown program_style {config.program_style!r}; styles are {', '.join(PROGRAM_STYLES)}")
         return config
@@ -84,19 +98,23 @@ def benchmark_instructions() -> dict[str, str]:
     return {task.id: task.instruction for name in BUILT_IN for task in load_suite(name)[1]}
 
 
-def dev_suite_paths() -> dict[str, Path]:
-    """The held-out development sets that training data is decontaminated against, besides the benchmark:
-    the project's dev suite and the independent operator dev set (``../shared/devset``)."""
+def dev_suite_paths(profile: str = "drone") -> dict[str, Path]:
+    """The held-out sets that training data is decontaminated against, besides the drone benchmark:
+    the project's dev suite and the independent operator dev set (``../shared/devset``); for rover data
+    also the rover benchmark and dev suites."""
     root = share_dir()
-    return {"dev_suite": root / "suites" / "dev.jsonl",
-            "operator_devset": root.parent / "shared" / "devset" / "operator_dev.jsonl"}
+    paths = {"dev_suite": root / "suites" / "dev.jsonl",
+             "operator_devset": root.parent / "shared" / "devset" / "operator_dev.jsonl"}
+    if profile == "rover":
+        paths.update({name: root / "suites" / f"{name}.jsonl" for name in ("rover_basic", "rover_advanced", "rover_dev")})
+    return paths
 
 
-def held_out_instructions() -> dict[str, dict[str, str]]:
+def held_out_instructions(profile: str = "drone") -> dict[str, dict[str, str]]:
     """Instructions no training pair may resemble, by source: the four benchmark suites, then each dev set
     that exists (an absent one is skipped with a logged note)."""
     sources = {"benchmark": benchmark_instructions()}
-    for name, path in dev_suite_paths().items():
+    for name, path in dev_suite_paths(profile).items():
         if not path.is_file():
             log.warning("decontamination: %s not found at %s; skipped", name, path)
             continue
@@ -116,18 +134,24 @@ def is_val(key: str, fraction: float) -> bool:
 
 def sample_plans(config: SynthConfig, rng: random.Random) -> tuple[dict[str, list[TaskSpec]], Counter]:
     """Distinct plans (by expected transitions), each with the specs that produced it."""
-    sampler = TaskSampler(config.sampler, rng)
+    sampler = TaskSampler(config.sampler, rng) if config.profile == "drone" else rover.RoverSampler(config.rover, rng)
     plans: dict[str, list[TaskSpec]] = {}
     rejected: Counter = Counter()
     with tqdm(total=config.plans, desc="plans", unit="plan") as progress:
         attempts = 0
         while len(plans) < config.plans and attempts < config.plans * 50:
             attempts += 1
-            if config.compositional_share and rng.random() < config.compositional_share:
+            if config.profile == "rover":
+                spec = sampler.draw()
+                reason = spec.rejection()
+                if reason:
+                    rejected[reason] += 1
+                    continue
+            elif config.compositional_share and rng.random() < config.compositional_share:
                 spec = sampler.compositional()
             else:
                 spec = sampler.simple() if rng.random() < config.simple_share else sampler.square_task()
-            if spec.lowest_altitude_m() < MIN_ALTITUDE_M:
+            if config.profile == "drone" and spec.lowest_altitude_m() < MIN_ALTITUDE_M:
                 rejected["below minimum altitude"] += 1
                 continue
             key = spec.plan_key()
@@ -168,8 +192,8 @@ class Admission:
         return True
 
 
-def chat_row(instruction: str, code: str, meta: dict) -> dict:
-    system = chat_messages("", PROMPT_STYLE)[0]
+def chat_row(instruction: str, code: str, meta: dict, profile: str = "drone") -> dict:
+    system = chat_messages("", PROFILES[profile].tuned_prompt)[0]
     return {"messages": [system, {"role": "user", "content": instruction}, {"role": "assistant", "content": code}],
             "meta": meta}
 
@@ -179,7 +203,8 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
     plans, rejected = sample_plans(config, rng)
     realiser = Realiser(rng)
     composer = Composer(rng)  # the same random stream; used for compositional specs only
-    held_out = held_out_instructions()
+    rover_wording = rover.RoverWording(rng)
+    held_out = held_out_instructions(config.profile)
     admission = Admission(Decontaminator({k: t for source in held_out.values() for k, t in source.items()},
                                          config.ngram, config.max_containment, config.max_jaccard),
                           {name: len(source) for name, source in held_out.items()})
@@ -188,11 +213,15 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
     for plan_id, (key, specs) in enumerate(tqdm(plans.items(), desc="pairs", unit="plan")):
         split = "val" if is_val(key, config.val_fraction) else "train"
         for spec in specs:
-            code, verification = verified_program(spec, config.keep_comments, config.program_style)
+            code, verification = rover.verified_program(spec) if config.profile == "rover" else \
+                verified_program(spec, config.keep_comments, config.program_style)
             if not verification.ok:
                 verification_failures.append({"plan": key, "family": spec.family, "reason": verification.reason})
                 continue
-            if spec.family == "compositional":
+            if config.profile == "rover":
+                wordings = [("plain", *rover_wording.instruction(spec)) for _ in range(config.wordings_per_plan)]
+                wordings += [("augmented", *rover_wording.scenario(spec)) for _ in range(config.scenarios_per_plan)]
+            elif spec.family == "compositional":
                 wordings = [("plain", *composer.instruction(spec)) for _ in range(config.wordings_per_plan)]
                 wordings += [("augmented", *composer.scenario(spec)) for _ in range(config.scenarios_per_plan)]
             else:
@@ -205,7 +234,7 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
                     if form is not None:  # compositional rows name their wording form and what they contain
                         meta["form"] = form
                         meta["forms"] = sorted(set(spec.forms) | set(tags))
-                    rows[split].append(chat_row(instruction, code, meta))
+                    rows[split].append(chat_row(instruction, code, meta, config.profile))
     teacher_stats = _teach(teacher, config, rows, admission, rng, seed, len(plans)) if teacher else None
     out.mkdir(parents=True, exist_ok=True)
     for split, items in rows.items():

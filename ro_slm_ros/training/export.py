@@ -14,6 +14,7 @@ import sys
 import tarfile
 from pathlib import Path
 
+from ..profiles import DRONE, RobotProfile
 from ..rehearsal import rehearse
 from .common import CACHE, base_gguf, hf_base_dir, load_base, prompt_ids
 
@@ -191,7 +192,7 @@ def hf_programs(adapter_dir: Path, base: str, instructions: list[str], prompt_st
 
 
 def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, instructions: list[str],
-            prompt_style: str, max_new_tokens: int = 384) -> dict:
+            prompt_style: str, max_new_tokens: int = 384, profile: RobotProfile = DRONE) -> dict:
     """Same programs from llama.cpp as the HF ``reference``? Exact text, and same flown actions."""
     from ..model import LlamaCppModel
 
@@ -199,7 +200,8 @@ def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, inst
     rows = []
     for instruction, hf_code in zip(instructions, reference):
         gguf_code = model.generate(instruction).code
-        same_actions = rehearse(hf_code).call_transitions == rehearse(gguf_code).call_transitions
+        same_actions = (rehearse(hf_code, profile=profile).call_transitions
+                        == rehearse(gguf_code, profile=profile).call_transitions)
         rows.append({"instruction": instruction, "identical": hf_code.strip() == gguf_code.strip(),
                      "same_actions": same_actions, "hf": hf_code, "gguf": gguf_code})
     return {"n": len(rows), "identical": sum(r["identical"] for r in rows),
@@ -207,7 +209,8 @@ def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, inst
 
 
 def export(adapter_dir: Path, base: str, out: Path, merge: str | None, check_instructions: list[str],
-           prompt_style: str, averaged_from: dict | None = None, max_new_tokens: int = 384) -> dict:
+           prompt_style: str, averaged_from: dict | None = None, max_new_tokens: int = 384,
+           profile: RobotProfile = DRONE) -> dict:
     """``averaged_from``: the adapters and weights that ``adapter_dir`` is the mean of, for the report.
     ``max_new_tokens``: the longest program the check generates (both sides stop at the same length)."""
     report: dict = {"adapter": str(export_adapter(adapter_dir, base, out))}
@@ -215,12 +218,13 @@ def export(adapter_dir: Path, base: str, out: Path, merge: str | None, check_ins
         report["averaged_from"] = averaged_from
     reference = hf_programs(adapter_dir, base, check_instructions, prompt_style, max_new_tokens)
     report["check_adapter"] = compare(reference, base_gguf(base), out, check_instructions, prompt_style,
-                                      max_new_tokens)
+                                      max_new_tokens, profile)
     if merge:
         work = CACHE / "export" / out.stem
         work.mkdir(parents=True, exist_ok=True)
         merged = export_merged(adapter_dir, base, out.with_name(f"{out.stem}-merged-{merge}.gguf"), work, merge)
         report["merged"] = str(merged)
-        report["check_merged"] = compare(reference, merged, None, check_instructions, prompt_style, max_new_tokens)
+        report["check_merged"] = compare(reference, merged, None, check_instructions, prompt_style, max_new_tokens,
+                                         profile)
     (out.with_suffix(".export.json")).write_text(json.dumps(report, indent=2) + "\n")
     return report

@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import config as params_config
+from ..profiles import PROFILES
 from .common import config_digest, is_hf_base, load_config, setting
 
 STAGE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -61,6 +62,7 @@ class ExportStep:
 class Recipe:
     base: str = setting("", "every stage's base (SFTConfig.base); export wants a GGUF base")
     prompt_style: str = setting("compact", "every stage's prompt style, and export's check")
+    profile: str = setting("drone", "the robot the programs are for: export checks them on its shadow vehicle")
     stages: list[dict] = setting([], "the stages, in order (Stage settings)")
     export: dict = setting({}, "the export step (ExportStep settings); empty: no export")
 
@@ -78,6 +80,9 @@ def load_recipe(path: Path) -> Recipe:
     recipe = load_config(Recipe, path)
     if not recipe.stages:
         raise ValueError(f"{path}: a recipe needs at least one stage")
+    if recipe.profile not in PROFILES or recipe.prompt_style not in PROFILES[recipe.profile].prompts:
+        raise ValueError(f"{path}: profile {recipe.profile!r} with prompt_style {recipe.prompt_style!r}: "
+                         f"profiles {tuple(PROFILES)}, each with its own prompt styles")
     return recipe
 
 
@@ -295,8 +300,9 @@ def export_once(plan: Plan, log: Log) -> dict:
     if len(adapters) > 1:
         adapter = average_adapters(adapters, weights, out / "mean_adapter")
         sources = {"adapters": [str(a) for a in adapters], "weights": weights}
-    report = export(adapter, plan.recipe.base, target, step.merge or None, list(EXPORT_CHECK_INSTRUCTIONS),
-                    plan.recipe.prompt_style, sources)
+    report = export(adapter, plan.recipe.base, target, step.merge or None,
+                    list(EXPORT_CHECK_INSTRUCTIONS[plan.recipe.profile]), plan.recipe.prompt_style, sources,
+                    profile=PROFILES[plan.recipe.profile])
     (out / "settings.json").write_text(json.dumps(settings, indent=2) + "\n")
     summary = summarise_export(report, target)
     log(index, "export", f"done: {summary['check_adapter']}")

@@ -1,0 +1,97 @@
+"""Rover synthesis: every form appears in a small run and verifies on the shadow rover; the geometry
+agrees with hand-computed cases; the rows carry the rover's prompt; decontamination covers the
+rover suites."""
+import json
+import random
+
+import pytest
+
+from ro_slm_ros.profiles import ROVER
+from ro_slm_ros.prompt import rover_compact_system_prompt
+from ro_slm_ros.rehearsal import rehearse
+from ro_slm_ros.synthesis import rover
+from ro_slm_ros.synthesis.rover import Course, Detour, Drive, Repeat, Return, RoverSpec, Shape, Turn, plan
+from ro_slm_ros.synthesis.run import SynthConfig, dev_suite_paths, synthesize
+
+FORMS = {"body", "body-diagonal", "world", "world-diagonal", "turn", "heading", "square", "rectangle", "polygon", "retrace", "face-back",
+         "zigzag", "course-hold", "course-travel", "figure-8", "repetition", "return", "detour", "sequence", "order"}
+
+
+@pytest.fixture(scope="module")
+def rover_dataset(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rover_synth")
+    stats = synthesize(SynthConfig(plans=400, profile="rover"), out, seed=3)
+    rows = [json.loads(line) for split in ("train", "val") for line in (out / f"{split}.jsonl").read_text().splitlines()]
+    return stats, rows
+
+
+def test_every_rover_form_appears_and_every_program_verifies(rover_dataset):
+    stats, rows = rover_dataset
+    assert stats["verification"]["failed"] == 0 and stats["verification"]["checked"] >= 400
+    assert FORMS <= set(stats["templates"]["forms"]), FORMS - set(stats["templates"]["forms"])
+    for row in rows[:300]:
+        flight = rehearse(row["messages"][2]["content"], profile=ROVER)
+        assert flight.error is None
+        moved = [a for a in flight.call_transitions if any(abs(v) > 1e-6 for v in a)]
+        assert len(moved) == len(row["meta"]["plan"])
+        assert [v for a in moved for v in a] == pytest.approx([v for a in row["meta"]["plan"] for v in a], abs=1e-3)
+
+
+def test_no_rover_template_covers_more_than_a_small_share(rover_dataset):
+    stats, _ = rover_dataset
+    assert stats["templates"]["max_template_share"] < 0.02
+    assert stats["templates"]["max_clause_template_share"] < 0.05
+
+
+def test_rover_rows_carry_the_rover_prompt_and_gv_programs(rover_dataset):
+    _, rows = rover_dataset
+    assert all(row["messages"][0]["content"] == rover_compact_system_prompt() for row in rows)
+    assert all("aw." not in row["messages"][2]["content"] and "gv." in row["messages"][2]["content"] for row in rows)
+
+
+def test_rover_data_is_decontaminated_against_the_rover_suites(rover_dataset):
+    stats, _ = rover_dataset
+    paths = dev_suite_paths("rover")
+    held_out = stats["decontamination"]["held_out_instructions"]
+    for name in ("rover_basic", "rover_advanced", "rover_dev"):
+        assert paths[name].is_file()
+        assert held_out[name] == len(paths[name].read_text().splitlines())
+    assert "rover_dev" not in dev_suite_paths("drone")  # the drone's data (and its hash) are unchanged
+
+
+def test_rover_geometry_by_hand():
+    # facing east: forward 2 then slide left 1; turn left 90; forward 1 is then north
+    assert plan((Drive("body", 2, 0), Drive("body", 0, 1), Turn(by=90), Drive("body", 1, 0))) == [
+        [2.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 90.0], [0.0, 1.0, 0.0, 0.0]]
+    # a world move does not depend on the heading; facing south from east is -90
+    assert plan((Turn(to="south"), Drive("world", 0, 2))) == [[0.0, 0.0, 0.0, -90.0], [0.0, 2.0, 0.0, 0.0]]
+    # a turning square turns after every leg, the last included; a sliding one never turns
+    assert len(plan((Shape("square", (1,) * 4, 1),))) == 8
+    assert plan((Shape("square", (1,) * 4, -1, slide=True),)) == [
+        [1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [-1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]]
+    # a travel course skips the turn where the rover already faces the leg
+    course = Course("square", rover.course_legs([0, 90, 180, 270], [2] * 4), "travel")
+    assert plan((course,))[:2] == [[2.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 90.0]] and len(plan((course,))) == 7
+    # a detour by turning ends on the first heading; a return goes straight back
+    assert sum(a[3] for a in plan((Detour(1, 1, 3, turns=True),))) == 0
+    assert plan((Drive("body", 2, 1), Return()))[-1] == [-2.0, -1.0, 0.0, 0.0]
+    assert len(plan((Repeat((Drive("body", 1, 0), Turn(by=-45)), 3),))) == 6
+
+
+def test_a_program_that_disagrees_with_the_plan_fails_verification():
+    spec = RoverSpec("rover-sequence", "simple-2", (Drive("body", 2, 0), Turn(by=90)))
+    code, verification = rover.verified_program(spec)
+    assert verification.ok
+    from ro_slm_ros.synthesis.programs import verify
+    assert not verify(code.replace("gv.turn(90)", "gv.turn(-90)"), spec.transitions, profile=ROVER).ok
+
+
+def test_every_drawn_spec_stays_inside_the_geofence():
+    sampler = rover.RoverSampler(rover.RoverSamplerConfig(), random.Random(1))
+    for _ in range(300):
+        spec = sampler.draw()
+        if spec.rejection() is None:
+            x = y = 0.0
+            for dx, dy, _, _ in spec.transitions:
+                x, y = x + dx, y + dy
+                assert (x * x + y * y) ** 0.5 <= rover.GEOFENCE_M
