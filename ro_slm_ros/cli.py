@@ -31,13 +31,23 @@ EXPORT_CHECK_INSTRUCTIONS = {  # per robot profile
 }
 
 
+def profile_params(args: argparse.Namespace, overrides: dict | None = None) -> dict:
+    """The params file with the command's overrides, validated together. ``--profile``, when given,
+    replaces the file's ``robot.profile`` (and a vehicle.backend that the profile has not)."""
+    overrides = dict(overrides or {})
+    if args.profile:
+        overrides["robot.profile"] = args.profile
+        if config.load_params(args.params)["vehicle.backend"] not in PROFILES[args.profile].backends:
+            overrides["vehicle.backend"] = PROFILES[args.profile].backends[0]
+    return config.load_params(args.params, overrides)
+
+
 def check(args: argparse.Namespace) -> int:
     from .mission import MissionRunner, Rejected
     from .vehicles import VehicleState
 
-    params = config.load_params(args.params)
-    params["robot.profile"] = args.profile
-    profile = PROFILES[args.profile]
+    params = profile_params(args)
+    profile = PROFILES[params["robot.profile"]]
     start = VehicleState.from_pose(*args.start) if args.start else profile.start
     runner = MissionRunner(profile.shadow(start), config.safety_limits(params), config.execution_limits(params),
                            profile=profile)
@@ -98,22 +108,25 @@ def evaluate(args: argparse.Namespace) -> int:
     from .chat_endpoint import ChatEndpoint
     from .evaluation.sources import GgufSource, OpenAISource, ReferenceSource, SelfCorrectingSource
 
-    profile = PROFILES[args.profile]
+    overrides: dict = {"model.temperature": args.temperature}
+    if args.model:  # a model of one's own has no adapter unless --lora names one
+        overrides.update({"model.path": args.model, "model.lora_path": ""})
+    if args.lora:
+        overrides["model.lora_path"] = args.lora
+    if args.prompt_style:
+        overrides["model.prompt_style"] = args.prompt_style
+    if args.max_candidates is not None:
+        overrides["model.max_candidates"] = args.max_candidates
+    try:
+        params = profile_params(args, overrides)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    profile = PROFILES[params["robot.profile"]]
     if args.source == "reference":
         source = ReferenceSource()
     elif args.source == "gguf":
         from .model import LlamaCppModel
-        params = config.load_params(args.params)
-        params["robot.profile"] = profile.name
-        if args.model:  # a model of one's own has no adapter unless --lora names one
-            params["model.path"], params["model.lora_path"] = args.model, ""
-        if args.lora:
-            params["model.lora_path"] = args.lora
-        if args.prompt_style:
-            params["model.prompt_style"] = args.prompt_style
-        params["model.temperature"] = args.temperature
-        if args.max_candidates is not None:
-            params["model.max_candidates"] = args.max_candidates
         model = LlamaCppModel.from_params(params)
         source = (SelfCorrectingSource(model, config.correction_settings(params), profile) if args.self_correct
                   else GgufSource(model))
@@ -195,7 +208,13 @@ def recipe(args: argparse.Namespace) -> int:
 def export(args: argparse.Namespace) -> int:
     from .training.export import export as run_export
 
-    instructions = args.check_instruction or list(EXPORT_CHECK_INSTRUCTIONS[args.profile])
+    profile = PROFILES[args.profile]
+    prompt_style = args.prompt_style or profile.tuned_prompt
+    if prompt_style not in profile.prompts:
+        print(f"error: prompt style {prompt_style!r} is not the {profile.name}'s ({', '.join(profile.prompts)})",
+              file=sys.stderr)
+        return 2
+    instructions = args.check_instruction or list(EXPORT_CHECK_INSTRUCTIONS[profile.name])
     adapter, sources = args.adapter[0], None
     weights = args.weights or [1.0] * len(args.adapter)
     if len(weights) != len(args.adapter):
@@ -211,8 +230,8 @@ def export(args: argparse.Namespace) -> int:
             return 2
         sources = {"adapters": [str(path) for path in args.adapter], "weights": weights}
         print(f"wrote {adapter}: the mean of {len(args.adapter)} adapters")
-    report = run_export(adapter, args.base, args.out, args.merge, instructions, args.prompt_style, sources,
-                        profile=PROFILES[args.profile])
+    report = run_export(adapter, args.base, args.out, args.merge, instructions, prompt_style, sources,
+                        profile=profile)
     for key in ("check_adapter", "check_merged"):
         if key in report:
             check = report[key]
@@ -229,7 +248,8 @@ def build_parser() -> argparse.ArgumentParser:
     check_cmd = commands.add_parser("check", help="validate a program and print its planned actions")
     check_cmd.add_argument("file")
     check_cmd.add_argument("--params", type=Path, help="ROS params file (default: the shipped config/roslm.yaml)")
-    check_cmd.add_argument("--profile", choices=tuple(PROFILES), default="drone", help="the robot the program is for")
+    check_cmd.add_argument("--profile", choices=tuple(PROFILES),
+                           help="the robot the program is for (default: the params file's robot.profile)")
     check_cmd.add_argument("--start", type=float, nargs=4, metavar=("X", "Y", "Z", "YAW"),
                            help="start pose: the drone's world NED and yaw clockwise (default: hovering at "
                                 "[0, 0, -10], yaw 0), the rover's odom ENU with Z 0 and yaw counter-clockwise "
@@ -244,8 +264,9 @@ def build_parser() -> argparse.ArgumentParser:
     eval_cmd.add_argument("--model", help="GGUF file (default: the shipped model)")
     eval_cmd.add_argument("--lora", help="GGUF LoRA adapter")
     eval_cmd.add_argument("--prompt-style", choices=tuple(ALL_PROMPT_STYLES), help="default: the model's own")
-    eval_cmd.add_argument("--profile", choices=tuple(PROFILES), default="drone",
-                          help="the robot: its skills, shadow vehicle, scoring scale and shipped model")
+    eval_cmd.add_argument("--profile", choices=tuple(PROFILES),
+                          help="the robot: its skills, shadow vehicle, scoring scale and shipped model "
+                               "(default: the params file's robot.profile)")
     eval_cmd.add_argument("--params", type=Path, help="ROS params file for model settings")
     eval_cmd.add_argument("--runs", type=int, default=1)
     eval_cmd.add_argument("--temperature", type=float, default=0.0)
@@ -296,7 +317,8 @@ def build_parser() -> argparse.ArgumentParser:
     export_cmd.add_argument("--base", default="", help="base GGUF (default: the shipped base)")
     export_cmd.add_argument("--merge", choices=("f16", "q8_0", "q4_k_m"),
                             help="also write a merged standalone GGUF of this type")
-    export_cmd.add_argument("--prompt-style", default="compact", choices=tuple(ALL_PROMPT_STYLES))
+    export_cmd.add_argument("--prompt-style", choices=tuple(ALL_PROMPT_STYLES),
+                            help="default: the profile's fine-tuned style (compact, rover-compact)")
     export_cmd.add_argument("--profile", choices=tuple(PROFILES), default="drone",
                             help="the robot the adapter writes programs for (its check instructions and shadow vehicle)")
     export_cmd.add_argument("--check-instruction", action="append", help="instruction for the HF/GGUF check")

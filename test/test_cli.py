@@ -44,3 +44,14 @@ def test_check_plans_a_rover_program_under_the_rover_profile(tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
     assert "ACCEPTED: 2 actions" in result.stdout and "dx=+2.00" in result.stdout and "dyaw=+90.0" in result.stdout
     assert check(tmp_path, "gv.move(2, 0)\n").returncode == 1  # a gv program is not a drone program
+
+
+def test_a_prompt_style_of_another_profile_is_refused(tmp_path):
+    export = subprocess.run([ROSLM, "export", "--adapter", str(tmp_path / "a"), "--profile", "rover",
+                             "--prompt-style", "compact", "--out", str(tmp_path / "x.gguf")],
+                            capture_output=True, text=True, timeout=60)
+    assert export.returncode == 2 and "not the rover's" in export.stderr
+    evaluate = subprocess.run([ROSLM, "eval", "--profile", "rover", "--suite", "rover_basic", "--source", "reference",
+                               "--prompt-style", "compact", "--out", str(tmp_path / "eval")],
+                              capture_output=True, text=True, timeout=120)
+    assert evaluate.returncode == 2 and "rover-compact" in evaluate.stderr

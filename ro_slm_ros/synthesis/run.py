@@ -199,6 +199,8 @@ def chat_row(instruction: str, code: str, meta: dict, profile: str = "drone") ->
 
 
 def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teacher: Teacher | None = None) -> dict:
+    if teacher is not None and config.profile != "drone":
+        raise ValueError("the LLM teacher writes and verifies drone programs only; use it with profile: drone")
     rng = random.Random(seed)
     plans, rejected = sample_plans(config, rng)
     realiser = Realiser(rng)

@@ -200,8 +200,9 @@ def compare(reference: list[str], gguf_model: Path, gguf_lora: Path | None, inst
     rows = []
     for instruction, hf_code in zip(instructions, reference):
         gguf_code = model.generate(instruction).code
-        same_actions = (rehearse(hf_code, profile=profile).call_transitions
-                        == rehearse(gguf_code, profile=profile).call_transitions)
+        hf_plan, gguf_plan = rehearse(hf_code, profile=profile), rehearse(gguf_code, profile=profile)
+        same_actions = (hf_plan.call_transitions == gguf_plan.call_transitions
+                        and (hf_plan.error is None) == (gguf_plan.error is None))
         rows.append({"instruction": instruction, "identical": hf_code.strip() == gguf_code.strip(),
                      "same_actions": same_actions, "hf": hf_code, "gguf": gguf_code})
     return {"n": len(rows), "identical": sum(r["identical"] for r in rows),

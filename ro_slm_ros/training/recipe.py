@@ -94,6 +94,7 @@ def dataset_dir(out: Path, synth: SynthStep) -> Path:
 def resolve(recipe: Recipe, out: Path) -> Plan:
     """Every stage's settings checked and resolved before anything runs (a typo fails in a second, not
     after an hour of training)."""
+    from ..synthesis.run import SynthConfig
     from .grpo import GRPOConfig
     from .sft import SFTConfig
 
@@ -109,6 +110,12 @@ def resolve(recipe: Recipe, out: Path) -> Plan:
         if stage.kind == "grpo" and not stage.init_from:
             raise ValueError(f"stage {stage.name}: a grpo stage starts from an earlier stage (init_from)")
         synth = load_config(SynthStep, None, stage.synth)
+        synth_profile = SynthConfig.load(Path(synth.config)).profile
+        if synth_profile != recipe.profile:
+            raise ValueError(f"stage {stage.name}: {synth.config} synthesises {synth_profile} programs, "
+                             f"the recipe is for the {recipe.profile}")
+        if stage.kind == "grpo" and recipe.profile != "drone":
+            raise ValueError(f"stage {stage.name}: the GRPO execution reward scores drone programs only")
         data = dataset_dir(out, synth)
         run = {"dataset": str(data), "out": str(out / stage.name), "base": recipe.base,
                "prompt_style": recipe.prompt_style}
