@@ -103,6 +103,9 @@ def test_every_drawn_spec_stays_inside_the_geofence():
 def test_the_shipped_rover_adapters_dataset_reproduces_from_this_code(tmp_path):
     """models/ro-slm-smollm2-135m-rover.train.json records the dataset the shipped rover adapter was
     trained on; `make model-rover` must synthesise the same bytes."""
+    missing = [str(path) for path in dev_suite_paths("rover").values() if not path.is_file()]
+    if missing:  # decontamination reads every held-out set, so the bytes depend on them
+        pytest.skip(f"held-out sets absent here, so the dataset differs: {', '.join(missing)}")
     summary = json.loads((ROOT / "models" / "ro-slm-smollm2-135m-rover.train.json").read_text())
     (dataset,) = summary["datasets"].values()
     synthesize(SynthConfig.load(ROOT / dataset["synth_config"]), tmp_path, seed=dataset["seed"])
