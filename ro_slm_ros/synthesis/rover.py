@@ -135,7 +135,9 @@ def face_back_heading(dx: float, dy: float) -> float:
 
 
 def _world_offset(heading: float, length: float) -> tuple[float, float]:
-    return _r(length * math.cos(math.radians(heading))), _r(length * math.sin(math.radians(heading)))
+    """A leg along ``heading`` in odom metres, as the program writes it (3 decimals)."""
+    dx, dy = body_to_odom(length, 0.0, heading)
+    return _r(dx), _r(dy)
 
 
 def shape_legs(shape: Shape) -> list[tuple[float, float, float]]:
@@ -497,7 +499,7 @@ def _form_of(step: Step) -> str:
 
 
 # ---------------------------------------------------------------- wording
-UNITS = (("m", "m"), (" m", "m"), (" meters", "meters"), (" metres", "metres"))
+UNITS = ("m", " m", " meters", " metres")
 BODY_VERBS = {"forward": (("drive {d} forward", "f1"), ("go forward {d}", "f2"), ("move ahead {d}", "f3"),
                           ("roll {d} straight ahead", "f4"), ("advance {d}", "f5"), ("drive forward by {d}", "f6"),
                           ("head forward {d}", "f7"), ("creep forward {d}", "f8"), ("go {d} ahead", "f9")),
@@ -589,8 +591,7 @@ class RoverWording:
             return f"{NUMBER_WORDS[whole]} {rng.choice(('metres', 'meters'))}"
         if value - whole == 0.5 and whole in NUMBER_WORDS and rng.random() < 0.25:
             return f"{NUMBER_WORDS[whole]} and a half {rng.choice(('metres', 'meters'))}"
-        text, _ = rng.choice(UNITS)
-        return f"{_num(value)}{text}"
+        return f"{_num(value)}{rng.choice(UNITS)}"
 
     def angle(self, value: float) -> str:
         rng = self.rng
