@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import json
 import time
-from typing import Any
+from typing import Any, Callable
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
@@ -174,9 +174,10 @@ class RoslmNode(Node):
         super().destroy_node()
 
 
-def main(args=None) -> None:
+def spin(make_node: Callable[[], Node], args=None) -> None:
+    """A console script's ``main``: spin ``make_node()`` until Ctrl-C or an external shutdown."""
     rclpy.init(args=args)
-    node = RoslmNode()
+    node = make_node()
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -184,3 +185,7 @@ def main(args=None) -> None:
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def main(args=None) -> None:
+    spin(RoslmNode, args)

@@ -14,11 +14,9 @@ import math
 import threading
 import time
 
-import rclpy
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from . import rover_contract
@@ -98,12 +96,5 @@ class SimRoverNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = SimRoverNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    from .node import spin  # here, so that the simulator alone does not load roslm_node's modules
+    spin(SimRoverNode, args)

@@ -4,10 +4,8 @@ from __future__ import annotations
 import threading
 import time
 
-import rclpy
 from geometry_msgs.msg import PoseStamped
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
@@ -75,12 +73,5 @@ class SimVehicleNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = SimVehicleNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    from .node import spin  # here, so that the simulator alone does not load roslm_node's modules
+    spin(SimVehicleNode, args)

@@ -12,17 +12,10 @@ one transition per action, so no expected transition is typed by hand. The conve
   ``("slant", frame, direction, dist, elevation)``: one move of ``dist`` metres along the line of
   flight, ``elevation`` degrees above (+) or below (-) the horizontal, towards ``direction``
   (degrees from the nose for ``body``, a compass bearing for ``world``).
-* ``("turn", deg)``: relative, clockwise positive; ``("face", heading[, skip])``: absolute, the short
-  way round (exactly 180 is +180); with ``skip`` the turn is left out where the drone already faces
-  that way (shape heading rules), otherwise a no-op face is an error in the task.
-* ``("alt", h)``: climb or descend to ``h`` metres above home.
-* ``("home",)``: one straight move back to the start position; ``("home_alt",)``: back to the start
-  height; ``("home_yaw",)``: back to the start heading; ``("retrace", k)``: the last ``k`` moves
-  negated, newest first (turns are not undone); ``("face_back",)``: face opposite the last
-  horizontal move; ``("hold",)``: no action (hover, photo).
-* Shapes (``poly``) put the heading rule's turn before each leg: ``held`` (no turns), ``travel``
-  (face along the leg), ``tail`` (face against it), ``inward`` / ``outward`` (perpendicular, into or
-  out of the shape; ``inside`` says on which side of the track the shape lies).
+* ``("turn", deg)``: relative, clockwise positive; ``("alt", h)``: climb or descend to ``h`` metres
+  above home; ``("home_alt",)``: back to the start height; ``("hold",)``: hover (a photo).
+* ``face``, ``home``, ``home_yaw``, ``retrace``, ``face_back`` and shapes (``poly``): as in
+  ``scripts/suite_planner.py``, the planner this script shares with ``make_rover_suites.py``.
 
 ``level`` is null for tasks of at most 4 actions outside the shape categories; otherwise Low <= 6,
 Medium <= 10, High <= 16, Very High above. ``reference`` reads the start pose, then flies absolute
@@ -37,13 +30,14 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+sys.path[:0] = [str(ROOT), str(ROOT / "scripts")]
 
 from ro_slm_ros.contract import body_to_world, wrap_delta, wrap_heading  # noqa: E402
+from suite_planner import (FACE, FACE_BACK, HOLD, HOME, HOME_YAW, RETRACE, Frame, Planner, TaskError,  # noqa: E402
+                           legs, level, offset, r3, rect, rep, ring, row)
 
 OUT = ROOT / "suites" / "dev.jsonl"
 START = (0.0, 0.0, -10.0, 0.0)
@@ -57,201 +51,80 @@ MAX_PATH_M = 300.0
 MAX_ACTIONS = 40
 
 
-def r3(value: float) -> float:
-    value = float(round(value, 3))
-    return 0.0 if value == 0 else value
-
-
 # ---------------------------------------------------------------- step shorthands
-def F(d): return ("body", d, 0, 0)
-def B(d): return ("body", -d, 0, 0)
-def R(d): return ("body", 0, d, 0)
-def L(d): return ("body", 0, -d, 0)
+DRONE = Frame("right", north=0, vertical=True)
+F, B, L, R, N, S, E, W, TL, TR = DRONE.shorthands()
+poly = DRONE.poly
 def U(d): return ("world", 0, 0, -d)
 def D(d): return ("world", 0, 0, d)
-def N(d): return ("world", d, 0, 0)
-def S(d): return ("world", -d, 0, 0)
-def E(d): return ("world", 0, d, 0)
-def W(d): return ("world", 0, -d, 0)
 def BODY(f, r, u): return ("body", f, r, u)
 def WORLD(dn, de, dd): return ("world", dn, de, dd)
 def BR(bearing, dist, up=0.0): return ("bearing", bearing, dist, up)
 def SL(frame, direction, dist, elevation): return ("slant", frame, direction, dist, elevation)
-def TR(deg): return ("turn", deg)
-def TL(deg): return ("turn", -deg)
-def FACE(heading): return ("face", heading)
 def ALT(h): return ("alt", h)
-def RETRACE(k): return ("retrace", k)
-HOME = ("home",)
 HOME_ALT = ("home_alt",)
-HOME_YAW = ("home_yaw",)
-FACE_BACK = ("face_back",)
-HOLD = ("hold",)
-
-
-def poly(pairs, rule="held", inside="right", final=None):
-    """Legs given as (bearing, length), flown under a heading rule (see the module docstring)."""
-    steps = []
-    for bearing, length in pairs:
-        face = {"held": None, "travel": bearing, "tail": bearing + 180,
-                "inward": bearing + 90 if inside == "right" else bearing - 90,
-                "outward": bearing - 90 if inside == "right" else bearing + 90}[rule]
-        if face is not None:
-            steps.append(("face", wrap_heading(face), True))
-        steps.append(BR(bearing, length))
-    if final is not None:
-        steps.append(("face", wrap_heading(final), True))
-    return steps
-
-
-def ring(n, side, first, clockwise=True):
-    """(bearing, length) legs of a regular n-gon."""
-    step = 360.0 / n if clockwise else -360.0 / n
-    return [(wrap_heading(first + k * step), side) for k in range(n)]
-
-
-def rect(a, b, first, clockwise=True):
-    step = 90 if clockwise else -90
-    return [(wrap_heading(first + k * step), (a, b)[k % 2]) for k in range(4)]
-
-
-def legs(*pairs):
-    return list(pairs)
 
 
 # ---------------------------------------------------------------- planner
-class TaskError(ValueError):
-    pass
+class Flown(Planner):
+    start = START
 
-
-@dataclass
-class Flown:
-    transitions: list[list[float]] = field(default_factory=list)
-    poses: list[tuple[float, float, float, float]] = field(default_factory=list)  # after each action
-    kinds: list[str] = field(default_factory=list)  # "move" or "turn"
-
-
-def fly_steps(steps) -> Flown:
-    x, y, z, yaw = START
-    moves: list[tuple[float, float, float]] = []
-    flown = Flown()
-
-    def move(dx, dy, dz):
-        nonlocal x, y, z
-        x, y, z = x + dx, y + dy, z + dz
-        after = (r3(x), r3(y), r3(z))
-        delta = [r3(dx), r3(dy), r3(dz)]
-        length = math.hypot(dx, dy, dz)
+    def move(self, *delta):
+        length = math.hypot(*delta)
         if not MIN_MOVE_M - 1e-6 <= length <= MAX_MOVE_M + 1e-6:
             raise TaskError(f"a move of {length:.3f} m is outside {MIN_MOVE_M:g}-{MAX_MOVE_M:g} m")
-        moves.append((dx, dy, dz))
-        flown.transitions.append(delta + [0.0])
-        flown.poses.append((after[0], after[1], after[2], yaw))
-        flown.kinds.append("move")
+        self.position = [p + d for p, d in zip(self.position, delta)]
+        self.moves.append(delta)
+        self.record("move", [r3(d) for d in delta] + [0.0])
 
-    def face(heading, skip=False):
-        nonlocal yaw
-        heading = r3(wrap_heading(heading))
-        delta = r3(wrap_delta(heading - yaw))
-        if delta == -180.0:
-            delta = 180.0
-        if abs(delta) < 1e-9:
-            if skip:
-                return
-            raise TaskError(f"facing {heading:g} while already facing it is no action")
-        yaw = heading
-        flown.transitions.append([0.0, 0.0, 0.0, delta])
-        flown.poses.append((r3(x), r3(y), r3(z), yaw))
-        flown.kinds.append("turn")
-
-    for step in steps:
-        kind, args = step[0], step[1:]
+    def step(self, kind, args):
+        z = self.position[2]
         if kind == "body":
-            move(*body_to_world(tuple(args), yaw))
+            self.move(*body_to_world(tuple(args), self.yaw))
         elif kind == "world":
-            move(*args)
+            self.move(*args)
         elif kind == "bearing":
             bearing, dist, up = args
-            move(dist * math.cos(math.radians(bearing)), dist * math.sin(math.radians(bearing)), -up)
+            self.move(dist * math.cos(math.radians(bearing)), dist * math.sin(math.radians(bearing)), -up)
         elif kind == "slant":
             frame, direction, dist, elevation = args
-            bearing = yaw + direction if frame == "body" else direction
+            bearing = self.yaw + direction if frame == "body" else direction
             horizontal = dist * math.cos(math.radians(elevation))
-            move(horizontal * math.cos(math.radians(bearing)), horizontal * math.sin(math.radians(bearing)),
-                 -dist * math.sin(math.radians(elevation)))
-        elif kind == "turn":
-            if not -180 <= args[0] <= 180 or args[0] == 0:
-                raise TaskError(f"relative turn {args[0]} is outside [-180, 180] or zero")
-            face(yaw + args[0])
-        elif kind == "face":
-            face(*args)
+            self.move(horizontal * math.cos(math.radians(bearing)), horizontal * math.sin(math.radians(bearing)),
+                      -dist * math.sin(math.radians(elevation)))
         elif kind == "alt":
-            move(0.0, 0.0, -args[0] - z)
-        elif kind == "home":
-            move(START[0] - x, START[1] - y, START[2] - z)
+            self.move(0.0, 0.0, -args[0] - z)
         elif kind == "home_alt":
-            move(0.0, 0.0, START[2] - z)
-        elif kind == "home_yaw":
-            face(START[3])
-        elif kind == "retrace":
-            for dx, dy, dz in list(reversed(moves[-args[0]:])):
-                move(-dx, -dy, -dz)
-        elif kind == "face_back":
-            dx, dy, _ = next(m for m in reversed(moves) if math.hypot(m[0], m[1]) > 1e-6)
-            face(math.degrees(math.atan2(-dy, -dx)))
-        elif kind == "hold":
-            pass
+            self.move(0.0, 0.0, START[2] - z)
         else:
-            raise TaskError(f"unknown step {step}")
-    check_limits(flown)
-    return flown
+            super().step(kind, args)
 
-
-def check_limits(flown: Flown) -> None:
-    if not flown.transitions or len(flown.transitions) > MAX_ACTIONS:
-        raise TaskError(f"{len(flown.transitions)} actions")
-    path, last = 0.0, START[:3]
-    for x, y, z, _ in flown.poses:
-        altitude = -z
-        if not MIN_ALT_M - 1e-6 <= altitude <= MAX_ALT_M + 1e-6:
-            raise TaskError(f"altitude {altitude:.2f} m outside {MIN_ALT_M:g}-{MAX_ALT_M:g} m")
-        if math.hypot(x, y) > GEOFENCE_M:
-            raise TaskError(f"({x:.1f}, {y:.1f}) is beyond the {GEOFENCE_M:g} m geofence")
-        path += math.dist(last, (x, y, z))
-        last = (x, y, z)
-    if path > MAX_PATH_M:
-        raise TaskError(f"path {path:.1f} m is longer than {MAX_PATH_M:g} m")
-
-
-def _offset(name: str, value: float) -> str:
-    value = r3(value)
-    if value == 0:
-        return name
-    return f"{name} + {abs(value):g}" if value > 0 else f"{name} - {abs(value):g}"
+    def check(self):
+        if not self.transitions or len(self.transitions) > MAX_ACTIONS:
+            raise TaskError(f"{len(self.transitions)} actions")
+        path, last = 0.0, START[:3]
+        for x, y, z, _ in self.poses:
+            altitude = -z
+            if not MIN_ALT_M - 1e-6 <= altitude <= MAX_ALT_M + 1e-6:
+                raise TaskError(f"altitude {altitude:.2f} m outside {MIN_ALT_M:g}-{MAX_ALT_M:g} m")
+            if math.hypot(x, y) > GEOFENCE_M:
+                raise TaskError(f"({x:.1f}, {y:.1f}) is beyond the {GEOFENCE_M:g} m geofence")
+            path += math.dist(last, (x, y, z))
+            last = (x, y, z)
+        if path > MAX_PATH_M:
+            raise TaskError(f"path {path:.1f} m is longer than {MAX_PATH_M:g} m")
 
 
 def reference_program(flown: Flown) -> str:
     lines = ["x0, y0, z0 = aw.get_drone_position()", "yaw0 = aw.get_yaw()"]
     for kind, (x, y, z, yaw) in zip(flown.kinds, flown.poses):
         if kind == "move":
-            lines.append(f"aw.fly_to([{_offset('x0', x - START[0])}, {_offset('y0', y - START[1])}, "
-                         f"{_offset('z0', z - START[2])}])")
+            lines.append(f"aw.fly_to([{offset('x0', x - START[0])}, {offset('y0', y - START[1])}, "
+                         f"{offset('z0', z - START[2])}])")
         else:
-            heading = _offset("yaw0", wrap_delta(yaw - START[3]))
+            heading = offset("yaw0", wrap_delta(yaw - START[3]))
             lines.append(f"aw.set_yaw(({heading}) % 360)" if heading != "yaw0" else "aw.set_yaw(yaw0 % 360)")
     return "\n".join(lines) + "\n"
-
-
-def level(category: str, actions: int) -> str | None:
-    if category not in SHAPE_CATEGORIES and actions <= 4:
-        return None
-    if actions <= 6:
-        return "Low"
-    if actions <= 10:
-        return "Medium"
-    if actions <= 16:
-        return "High"
-    return "Very High"
 
 
 # ---------------------------------------------------------------- the tasks
@@ -260,10 +133,6 @@ TASKS: list[tuple[str, str, list, list]] = []
 
 def add(category: str, instruction: str, steps, alternatives=()) -> None:
     TASKS.append((category, instruction, list(steps), [list(a) for a in alternatives]))
-
-
-def rep(n, *steps):
-    return list(steps) * n
 
 
 # single: one action
@@ -736,19 +605,8 @@ def build_rows() -> list[dict]:
     for number, (category, instruction, steps, alternatives) in enumerate(TASKS, start=1):
         if category not in CATEGORIES:
             raise TaskError(f"unknown category {category}")
-        task_id = f"dev-{category}-{number:03d}"
-        try:
-            flown = fly_steps(steps)
-            alts = [fly_steps(alt).transitions for alt in alternatives]
-        except TaskError as err:
-            raise TaskError(f"{task_id} ({instruction!r}): {err}") from None
-        alts = [alt for alt in alts if alt != flown.transitions]
-        row = {"id": task_id, "instruction": instruction, "expected": flown.transitions,
-               "level": level(category, len(flown.transitions))}
-        if alts:
-            row["alternatives"] = alts
-        row["reference"] = reference_program(flown)
-        rows.append(row)
+        rows.append(row(f"dev-{category}-{number:03d}", instruction, steps, alternatives, Flown,
+                        lambda actions: level(actions, category not in SHAPE_CATEGORIES), reference_program))
     return rows
 
 

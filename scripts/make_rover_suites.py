@@ -13,15 +13,9 @@ degrees counter-clockwise from east (90 = north), turning left positive; a trans
   the base is holonomic, so it slides without turning); ``("world", dx, dy)``: an odom move (east,
   north); ``("bearing", deg, dist)``: an odom move along a heading (0 = east, 90 = north, 45 =
   north-east). A move on two axes at once is one transition.
-* ``("turn", deg)``: relative, counter-clockwise (left) positive; ``("face", heading[, skip])``:
-  absolute, the short way round; with ``skip`` the turn is left out where the rover already faces
-  that way (shape heading rules), otherwise a no-op face is an error in the task.
-* ``("home",)``: one straight move back to the start position; ``("home_yaw",)``: back to the start
-  heading; ``("retrace", k)``: the last ``k`` moves negated, newest first (turns are not undone);
-  ``("face_back",)``: face opposite the last move; ``("hold",)``: no action.
-* Shapes (``poly``) put the heading rule's turn before each leg: ``held`` (no turns), ``travel``
-  (face along the leg), ``tail`` (face against it), ``inward`` / ``outward`` (perpendicular, into or
-  out of the shape; ``inside`` says on which side of the track the shape lies).
+* ``("turn", deg)``: relative, counter-clockwise (left) positive.
+* ``face``, ``home``, ``home_yaw``, ``retrace``, ``face_back``, ``hold`` and shapes (``poly``): as in
+  ``scripts/suite_planner.py``, the planner this script shares with ``make_dev_suite.py``.
 
 Every stated move component is 0.5-4 m, every move has an odom component above 0.3 m, every turn is
 at least 45 degrees, every planned position is within 8 m of the origin (the rover geofence is
@@ -42,14 +36,15 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+sys.path[:0] = [str(ROOT), str(ROOT / "scripts")]
 
-from ro_slm_ros.contract import wrap_delta, wrap_heading  # noqa: E402
+from ro_slm_ros.contract import wrap_delta  # noqa: E402
 from ro_slm_ros.rover_contract import body_to_odom  # noqa: E402
+from suite_planner import (FACE, FACE_BACK, HOME, HOME_YAW, RETRACE, Frame, Planner, TaskError,  # noqa: E402
+                           legs, level, offset, r3, rect, rep, ring, row)
 
 SUITES_DIR = ROOT / "suites"
 SUITES = ("rover_basic", "rover_advanced", "rover_dev")
@@ -66,210 +61,80 @@ MAX_ACTIONS = 30
 MAX_BASIC_ACTIONS = 2
 
 
-def r3(value: float) -> float:
-    value = float(round(value, 3))
-    return 0.0 if value == 0 else value
-
-
 # ---------------------------------------------------------------- step shorthands
-def F(d): return ("body", d, 0)
-def B(d): return ("body", -d, 0)
-def L(d): return ("body", 0, d)
-def R(d): return ("body", 0, -d)
-def E(d): return ("world", d, 0)
-def W(d): return ("world", -d, 0)
-def N(d): return ("world", 0, d)
-def S(d): return ("world", 0, -d)
+ROVER = Frame("left", north=1, vertical=False)
+F, B, L, R, N, S, E, W, TL, TR = ROVER.shorthands()
+poly = ROVER.poly
 def BODY(f, l): return ("body", f, l)
 def WORLD(dx, dy): return ("world", dx, dy)
 def BR(heading, dist): return ("bearing", heading, dist)
-def TL(deg): return ("turn", deg)
-def TR(deg): return ("turn", -deg)
-def FACE(heading): return ("face", heading)
-def RETRACE(k): return ("retrace", k)
-HOME = ("home",)
-HOME_YAW = ("home_yaw",)
-FACE_BACK = ("face_back",)
-HOLD = ("hold",)
 # headings: 0 east, 90 north, 180 west, 270 south
 EAST, NORTH, WEST, SOUTH = 0, 90, 180, 270
 NE, NW, SW, SE = 45, 135, 225, 315
 
 
-def poly(pairs, rule="held", inside="left", final=None):
-    """Legs given as (heading, length), driven under a heading rule (see the module docstring)."""
-    steps = []
-    for heading, length in pairs:
-        face = {"held": None, "travel": heading, "tail": heading + 180,
-                "inward": heading + 90 if inside == "left" else heading - 90,
-                "outward": heading - 90 if inside == "left" else heading + 90}[rule]
-        if face is not None:
-            steps.append(("face", wrap_heading(face), True))
-        steps.append(BR(heading, length))
-    if final is not None:
-        steps.append(("face", wrap_heading(final), True))
-    return steps
-
-
-def ring(n, side, first, left=True):
-    """(heading, length) legs of a regular n-gon, counter-clockwise (left turns) or clockwise."""
-    step = 360.0 / n if left else -360.0 / n
-    return [(wrap_heading(first + k * step), side) for k in range(n)]
-
-
-def rect(a, b, first, left=True):
-    step = 90 if left else -90
-    return [(wrap_heading(first + k * step), (a, b)[k % 2]) for k in range(4)]
-
-
-def legs(*pairs):
-    return list(pairs)
-
-
-def rep(n, *steps):
-    return list(steps) * n
-
-
 # ---------------------------------------------------------------- planner
-class TaskError(ValueError):
-    pass
-
-
-@dataclass
-class Driven:
-    transitions: list[list[float]] = field(default_factory=list)
-    poses: list[tuple[float, float, float]] = field(default_factory=list)  # (x, y, yaw) after each action
-    kinds: list[str] = field(default_factory=list)  # "move" or "turn"
-
-
 def _stated(*components: float) -> None:
     for c in components:
         if c != 0 and not MIN_COMPONENT_M - 1e-9 <= abs(c) <= MAX_COMPONENT_M + 1e-9:
             raise TaskError(f"a stated component of {c:g} m is outside {MIN_COMPONENT_M:g}-{MAX_COMPONENT_M:g} m")
 
 
-def drive_steps(steps) -> Driven:
-    """Drive ``steps`` from START. Positions and headings are kept rounded to 3 decimals, so each
-    transition is the difference of the rounded poses that the reference program drives to."""
-    x, y, yaw = START
-    moves: list[tuple[float, float]] = []
-    driven = Driven()
+class Driven(Planner):
+    """Positions and headings are kept rounded to 3 decimals, so each transition is the difference of
+    the rounded poses that the reference program drives to."""
 
-    def move(dx, dy):
-        nonlocal x, y
-        nx, ny = r3(x + dx), r3(y + dy)
-        delta = [r3(nx - x), r3(ny - y)]
+    start = START
+    min_turn_deg = MIN_TURN_DEG
+
+    def move(self, *delta):
+        moved = [r3(p + d) for p, d in zip(self.position, delta)]
+        delta = [r3(m - p) for m, p in zip(moved, self.position)]
         if max(abs(delta[0]), abs(delta[1])) <= MIN_ODOM_COMPONENT_M:
             raise TaskError(f"a move of {delta} has no odom component above {MIN_ODOM_COMPONENT_M:g} m")
-        x, y = nx, ny
-        moves.append((delta[0], delta[1]))
-        driven.transitions.append([delta[0], delta[1], 0.0, 0.0])
-        driven.poses.append((x, y, yaw))
-        driven.kinds.append("move")
+        self.position = moved
+        self.moves.append(tuple(delta))
+        self.record("move", delta + [0.0, 0.0])
 
-    def face(heading, skip=False):
-        nonlocal yaw
-        heading = r3(wrap_heading(heading))
-        if heading >= 360.0:
-            heading = 0.0
-        delta = r3(wrap_delta(heading - yaw))
-        if delta == -180.0:
-            delta = 180.0
-        if abs(delta) < 1e-9:
-            if skip:
-                return
-            raise TaskError(f"facing {heading:g} while already facing it is no action")
-        if abs(delta) < MIN_TURN_DEG - 1e-9:
-            raise TaskError(f"a turn of {delta:g} degrees is below {MIN_TURN_DEG:g}")
-        yaw = heading
-        driven.transitions.append([0.0, 0.0, 0.0, delta])
-        driven.poses.append((x, y, yaw))
-        driven.kinds.append("turn")
-
-    for step in steps:
-        kind, args = step[0], step[1:]
+    def step(self, kind, args):
         if kind == "body":
             _stated(*args)
-            move(*body_to_odom(args[0], args[1], yaw))
+            self.move(*body_to_odom(args[0], args[1], self.yaw))
         elif kind == "world":
             _stated(*args)
-            move(*args)
+            self.move(*args)
         elif kind == "bearing":
             heading, dist = args
             _stated(dist)
-            move(dist * math.cos(math.radians(heading)), dist * math.sin(math.radians(heading)))
-        elif kind == "turn":
-            if not -180 <= args[0] <= 180 or args[0] == 0:
-                raise TaskError(f"relative turn {args[0]} is outside [-180, 180] or zero")
-            face(yaw + args[0])
-        elif kind == "face":
-            face(*args)
-        elif kind == "home":
-            move(START[0] - x, START[1] - y)
-        elif kind == "home_yaw":
-            face(START[2])
-        elif kind == "retrace":
-            if not 1 <= args[0] <= len(moves):
-                raise TaskError(f"cannot retrace {args[0]} of {len(moves)} moves")
-            for dx, dy in list(reversed(moves[-args[0]:])):
-                move(-dx, -dy)
-        elif kind == "face_back":
-            dx, dy = moves[-1]
-            face(math.degrees(math.atan2(-dy, -dx)))
-        elif kind == "hold":
-            pass
+            self.move(dist * math.cos(math.radians(heading)), dist * math.sin(math.radians(heading)))
         else:
-            raise TaskError(f"unknown step {step}")
-    check_limits(driven)
-    return driven
+            super().step(kind, args)
+
+    def check(self):
+        if not self.transitions or len(self.transitions) > MAX_ACTIONS:
+            raise TaskError(f"{len(self.transitions)} actions")
+        path, last = 0.0, START[:2]
+        for x, y, _ in self.poses:
+            if math.hypot(x, y) > GEOFENCE_M + 1e-9:
+                raise TaskError(f"({x:.2f}, {y:.2f}) is more than {GEOFENCE_M:g} m from the origin")
+            path += math.dist(last, (x, y))
+            last = (x, y)
+        if path > MAX_PATH_M + 1e-9:
+            raise TaskError(f"path {path:.1f} m is longer than {MAX_PATH_M:g} m")
 
 
-def check_limits(driven: Driven) -> None:
-    if not driven.transitions or len(driven.transitions) > MAX_ACTIONS:
-        raise TaskError(f"{len(driven.transitions)} actions")
-    path, last = 0.0, START[:2]
-    for x, y, _ in driven.poses:
-        if math.hypot(x, y) > GEOFENCE_M + 1e-9:
-            raise TaskError(f"({x:.2f}, {y:.2f}) is more than {GEOFENCE_M:g} m from the origin")
-        path += math.dist(last, (x, y))
-        last = (x, y)
-    if path > MAX_PATH_M + 1e-9:
-        raise TaskError(f"path {path:.1f} m is longer than {MAX_PATH_M:g} m")
-
-
-def _offset(name: str, value: float) -> str:
-    value = r3(value)
-    if value == 0:
-        return name
-    return f"{name} + {abs(value):g}" if value > 0 else f"{name} - {abs(value):g}"
+def drive_steps(steps) -> Driven:
+    return Driven(steps)
 
 
 def reference_program(driven: Driven) -> str:
     lines = ["x0, y0, yaw0 = gv.get_pose()"]
     for kind, (x, y, yaw) in zip(driven.kinds, driven.poses):
         if kind == "move":
-            lines.append(f"gv.move_to({_offset('x0', x - START[0])}, {_offset('y0', y - START[1])})")
+            lines.append(f"gv.move_to({offset('x0', x - START[0])}, {offset('y0', y - START[1])})")
         else:
-            lines.append(f"gv.turn_to({_offset('yaw0', wrap_delta(yaw - START[2]))})")
+            lines.append(f"gv.turn_to({offset('yaw0', wrap_delta(yaw - START[2]))})")
     return "\n".join(lines) + "\n"
-
-
-def level_by_count(actions: int) -> str:
-    if actions <= 6:
-        return "Low"
-    if actions <= 10:
-        return "Medium"
-    if actions <= 16:
-        return "High"
-    return "Very High"
-
-
-def level(suite: str, category: str | None, actions: int) -> str | None:
-    if suite == "rover_basic":
-        return None
-    if suite == "rover_dev" and category not in SHAPE_CATEGORIES and actions <= 4:
-        return None
-    return level_by_count(actions)
 
 
 # ---------------------------------------------------------------- the tasks
@@ -597,20 +462,11 @@ def build_rows(suite: str) -> list[dict]:
         if suite == "rover_dev" and category not in DEV_CATEGORIES:
             raise TaskError(f"unknown category {category}")
         tid = task_id(suite, category, number)
-        try:
-            driven = drive_steps(steps)
-            alts = [drive_steps(alt).transitions for alt in alternatives]
-            if suite == "rover_basic" and len(driven.transitions) > MAX_BASIC_ACTIONS:
-                raise TaskError(f"{len(driven.transitions)} actions in a basic task")
-        except TaskError as err:
-            raise TaskError(f"{tid} ({instruction!r}): {err}") from None
-        alts = [alt for alt in alts if alt != driven.transitions]
-        row = {"id": tid, "instruction": instruction, "expected": driven.transitions,
-               "level": level(suite, category, len(driven.transitions))}
-        if alts:
-            row["alternatives"] = alts
-        row["reference"] = reference_program(driven)
-        rows.append(row)
+        short_is_null = suite == "rover_dev" and category not in SHAPE_CATEGORIES
+        rows.append(row(tid, instruction, steps, alternatives, drive_steps,
+                        lambda n: None if suite == "rover_basic" else level(n, short_is_null), reference_program))
+        if suite == "rover_basic" and len(rows[-1]["expected"]) > MAX_BASIC_ACTIONS:
+            raise TaskError(f"{tid} ({instruction!r}): {len(rows[-1]['expected'])} actions in a basic task")
     return rows
 
 
