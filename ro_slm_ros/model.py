@@ -10,8 +10,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from . import config
-from .executor import strip_code_fences
-from .prompt import chat_messages
+from .prompt import chat_messages, program_text
 
 
 @dataclass(frozen=True)
@@ -21,10 +20,11 @@ class Generation:
     completion_tokens: int
     prefill_s: float
     total_s: float
+    prompt_style: str = ""  # the style the text was written under: a table style's text is not yet a program
 
     @property
     def code(self) -> str:
-        return strip_code_fences(self.text)
+        return program_text(self.text, self.prompt_style)
 
     @property
     def decode_s(self) -> float:
@@ -130,4 +130,4 @@ class LlamaCppModel:
         finished = time.monotonic()
         prompt_tokens = self._llm.n_tokens - completion_tokens
         return Generation("".join(pieces), max(prompt_tokens, 0), completion_tokens,
-                          (first_token_at or finished) - started, finished - started)
+                          (first_token_at or finished) - started, finished - started, self.prompt_style)

@@ -5,6 +5,8 @@
   skill API, frame and yaw rules with the body-to-world transform, worked examples), for untuned or
   large models.
 * ``compact`` (``rover-compact``): the short prompt that the fine-tuned models are trained and run with.
+* ``table``: the short prompt of the table answer form: the model writes only one literal table of
+  steps, and ``program_text`` completes it with ``TABLE_LOOP``, the same loop for every program.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from typing import Callable
 
 from . import rover_contract
 from .contract import api_reference_markdown, frame_rules
+from .executor import strip_code_fences
 
 WORKED_EXAMPLES: tuple[tuple[str, str], ...] = (
     (
@@ -72,7 +75,46 @@ def compact_system_prompt() -> str:
     return "Write a Python program for the drone API `aw` (world frame NED, yaw clockwise from north)."
 
 
-PROMPT_STYLES = {"gsce": gsce_system_prompt, "compact": compact_system_prompt}
+def table_system_prompt() -> str:
+    return "Write the steps table for the drone API `aw` (world frame NED, yaw clockwise from north)."
+
+
+PROMPT_STYLES = {"gsce": gsce_system_prompt, "compact": compact_system_prompt, "table": table_system_prompt}
+
+# The table answer form: a list of (kind, a, b, c) steps that this loop flies. Kinds: "body"
+# (forward, right, up m), "world" (north, east, up m), "turn" (a degrees, clockwise positive),
+# "face" (heading a), "goto" (back to points[a], the position before step a), "takeoff", "land".
+# The model writes ``steps = [...]`` only: fewer tokens and fewer choices per token than a whole
+# program, and the loop it would repeat verbatim costs no decoding.
+TABLE_LOOP = """points = [aw.get_drone_position() for i in range(len(steps) + 1)]
+for i in range(len(steps)):
+    kind, a, b, c = steps[i]
+    x, y, z = aw.get_drone_position()
+    yaw = math.radians(aw.get_yaw())
+    if kind == "takeoff":
+        aw.takeoff()
+    elif kind == "land":
+        aw.land()
+    elif kind == "turn":
+        aw.set_yaw(aw.get_yaw() + a)
+    elif kind == "face":
+        aw.set_yaw(a)
+    elif kind == "goto":
+        aw.fly_to(points[a])
+    elif kind == "world":
+        aw.fly_to([x + a, y + b, z - c])
+    else:
+        aw.fly_to([x + a * math.cos(yaw) - b * math.sin(yaw), y + a * math.sin(yaw) + b * math.cos(yaw), z - c])
+    points[i + 1] = aw.get_drone_position()
+"""
+TABLE_STYLES = ("table",)  # the prompt styles whose answer is a steps table, not a program
+
+
+def program_text(answer: str, prompt_style: str) -> str:
+    """The program an answer written under ``prompt_style`` stands for: its code, or for a table
+    style the table completed with ``TABLE_LOOP``."""
+    code = strip_code_fences(answer)
+    return f"import math\n{code}\n{TABLE_LOOP}" if prompt_style in TABLE_STYLES else code
 
 ROVER_WORKED_EXAMPLES: tuple[tuple[str, str], ...] = (
     (

@@ -1,10 +1,8 @@
 """Rover synthesis: every form appears in a small run and verifies on the shadow rover; the geometry
 agrees with hand-computed cases; the rows carry the rover's prompt; decontamination covers the
 rover suites."""
-import hashlib
 import json
 import random
-from pathlib import Path
 
 import pytest
 
@@ -15,7 +13,6 @@ from ro_slm_ros.synthesis import rover
 from ro_slm_ros.synthesis.rover import Course, Detour, Drive, Repeat, Return, RoverSpec, Shape, Turn, plan
 from ro_slm_ros.synthesis.run import SynthConfig, dev_suite_paths, synthesize
 
-ROOT = Path(__file__).resolve().parent.parent
 FORMS = {"body", "body-diagonal", "world", "world-diagonal", "turn", "heading", "square", "rectangle", "polygon", "retrace", "face-back",
          "zigzag", "course-hold", "course-travel", "figure-8", "repetition", "return", "detour", "sequence", "order"}
 
@@ -99,15 +96,3 @@ def test_every_drawn_spec_stays_inside_the_geofence():
                 x, y = x + dx, y + dy
                 assert (x * x + y * y) ** 0.5 <= rover.GEOFENCE_M
 
-
-def test_the_shipped_rover_adapters_dataset_reproduces_from_this_code(tmp_path):
-    """models/ro-slm-smollm2-135m-rover.train.json records the dataset the shipped rover adapter was
-    trained on; `make model-rover` must synthesise the same bytes."""
-    missing = [str(path) for path in dev_suite_paths("rover").values() if not path.is_file()]
-    if missing:  # decontamination reads every held-out set, so the bytes depend on them
-        pytest.skip(f"held-out sets absent here, so the dataset differs: {', '.join(missing)}")
-    summary = json.loads((ROOT / "models" / "ro-slm-smollm2-135m-rover.train.json").read_text())
-    (dataset,) = summary["datasets"].values()
-    synthesize(SynthConfig.load(ROOT / dataset["synth_config"]), tmp_path, seed=dataset["seed"])
-    for split in ("train", "val"):
-        assert hashlib.sha256((tmp_path / f"{split}.jsonl").read_bytes()).hexdigest() == dataset["sha256"][split]

@@ -1,18 +1,25 @@
 """roslm synth: execution-verified pairs, decontamination, plan-level splits, determinism, comments."""
+import hashlib
 import io
 import json
 import math
 import random
 import tokenize
+from pathlib import Path
 
 import pytest
 
 from ro_slm_ros.cli import main
+from ro_slm_ros.config import shipped_models
 from ro_slm_ros.synthesis.decontamination import Decontaminator
-from ro_slm_ros.synthesis.programs import TABLE_LOOP, compile_program, compile_table, strip_comments, verify
-from ro_slm_ros.synthesis.run import Admission, SynthConfig, benchmark_instructions, synthesize
+from ro_slm_ros.prompt import chat_messages, program_text
+from ro_slm_ros.synthesis.programs import compile_program, compile_table, strip_comments, verify
+from ro_slm_ros.synthesis.run import Admission, SynthConfig, benchmark_instructions, dev_suite_paths, synthesize
 from ro_slm_ros.synthesis.tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square,
                                         TakeOff, TaskSampler, SamplerConfig, TaskSpec, Turn, expected_transitions)
+
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def read(path):
@@ -251,13 +258,15 @@ def test_each_compositional_form_appears_and_every_sample_verifies(compositional
     rows = read(out / "train.jsonl") + read(out / "val.jsonl")
     assert stats["verification"]["failed"] == 0 and len(rows) > 1000
     seen = {}
+    prompt = "table" if style == "table" else "compact"
     for row in rows:
-        code = row["messages"][2]["content"]
-        assert verify(code, row["meta"]["plan"]).ok, (row["messages"][1]["content"], code)
+        answer = row["messages"][2]["content"]
+        assert row["messages"][0]["content"] == chat_messages("", prompt)[0]["content"]
+        assert verify(program_text(answer, prompt), row["meta"]["plan"]).ok, (row["messages"][1]["content"], answer)
         for form in row["meta"]["forms"]:
             seen[form] = seen.get(form, 0) + 1
-        if style == "table":
-            assert code.endswith(TABLE_LOOP) and code.count("\nsteps = [") == 1, code
+        if style == "table":  # the answer is the table alone: one line, no loop, no import
+            assert answer.startswith("steps = [") and answer.count("\n") == 1 and "aw." not in answer, answer
     missing = COMPOSITIONAL_FORMS - set(seen)
     assert not missing, missing
     assert all(seen[form] >= 3 for form in COMPOSITIONAL_FORMS), seen
@@ -286,8 +295,21 @@ def test_table_style_verifies_on_the_classic_families_too(tmp_path):
     rows = read(tmp_path / "train.jsonl") + read(tmp_path / "val.jsonl")
     assert stats["verification"]["failed"] == 0 and {"simple", "figure-8"} <= {r["meta"]["family"] for r in rows}
     for row in rows:
-        code = row["messages"][2]["content"]
-        assert code.endswith(TABLE_LOOP) and verify(code, row["meta"]["plan"]).ok, code
+        answer = row["messages"][2]["content"]
+        assert answer.startswith("steps = [") and verify(program_text(answer, "table"), row["meta"]["plan"]).ok, answer
+
+
+def test_table_answers_become_programs_only_under_a_table_prompt():
+    answer = '```python\nsteps = [("world", 5, 0, 0), ("goto", 0, 0, 0)]\n```'
+    assert verify(program_text(answer, "table"), [[5, 0, 0, 0], [-5, 0, 0, 0]]).ok
+    assert program_text(answer, "compact") == 'steps = [("world", 5, 0, 0), ("goto", 0, 0, 0)]'  # flies nothing
+
+
+def test_the_rover_has_no_table_style(tmp_path):
+    path = tmp_path / "synth.yaml"
+    path.write_text("profile: rover\nprogram_style: table\n")
+    with pytest.raises(ValueError, match="blocks"):
+        SynthConfig.load(path)
 
 
 def test_unknown_program_style_is_an_error(tmp_path):
@@ -298,14 +320,13 @@ def test_unknown_program_style_is_an_error(tmp_path):
 
 
 def test_compositional_yaml_loads():
-    from pathlib import Path
     config = SynthConfig.load(Path(__file__).parent.parent / "config" / "synth_compositional.yaml")
     assert config.compositional_share == 0.7 and config.program_style == "blocks"
 
 
 def both_styles(steps):
     plan = expected_transitions(steps)
-    for code in (compile_program(steps), compile_table(steps)):
+    for code in (compile_program(steps), program_text(compile_table(steps), "table")):
         assert verify(code, plan).ok, code
     return plan
 
@@ -381,3 +402,21 @@ def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_orde
     assert {"first-last", "last-first", "before-that"} <= set(orders)
     assert all(tags == ("clause-order",) for key, (_, tags) in orders.items()
                if key in ("first-last", "last-first", "before-that", "after", "only-after"))
+
+
+@pytest.mark.parametrize("profile", ["drone", "rover"])
+def test_the_shipped_adapters_datasets_reproduce_from_this_code(profile, tmp_path):
+    """models/<adapter>.train.json records the datasets the shipped adapter of ``profile`` was
+    trained on; its recipe (`make model`, `make model-rover`) must synthesise the same bytes."""
+    missing = [str(path) for path in dev_suite_paths(profile).values() if not path.is_file()]
+    if missing:  # decontamination reads every held-out set, so the bytes depend on them
+        pytest.skip(f"held-out sets absent here, so the dataset differs: {', '.join(missing)}")
+    lora = Path(shipped_models()[profile]["lora"])
+    summary = json.loads((ROOT / lora.parent / lora.name.replace(".lora.gguf", ".train.json")).read_text())
+    for name, dataset in summary["datasets"].items():
+        style = dataset.get("program_style", "blocks")  # recorded since the table style could be chosen
+        config = SynthConfig.load(ROOT / dataset["synth_config"], {"plans": dataset["plans"], "program_style": style})
+        synthesize(config, tmp_path / name, seed=dataset["seed"])
+        for split in ("train", "val"):
+            digest = hashlib.sha256((tmp_path / name / f"{split}.jsonl").read_bytes()).hexdigest()
+            assert digest == dataset["sha256"][split], (name, split)

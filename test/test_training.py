@@ -333,7 +333,21 @@ def test_the_recipe_refuses_a_bad_stage_before_running_anything(tiny, tmp_path):
     path.write_text(yaml.safe_dump(raw))
     with pytest.raises(ValueError, match="GGUF base"):  # llama.cpp cannot run an HF-only base
         recipe.run(path, tmp_path / "run")
+    raw.pop("export")
+    raw["stages"][1]["synth"]["program_style"] = "table"  # table answers under the compact prompt
+    path.write_text(yaml.safe_dump(raw))
+    with pytest.raises(ValueError, match="prompt style 'table'"):
+        recipe.run(path, tmp_path / "run")
     assert not (tmp_path / "run").exists()
+
+
+def test_sft_refuses_pairs_written_under_another_prompt(tiny, tmp_path):
+    from ro_slm_ros.training.sft import SFTConfig, train
+
+    settings = {**TINY_RUN, "base": str(tiny / "model"), "dataset": str(tiny / "repeat"), "out": str(tmp_path / "sft"),
+                "prompt_style": "table"}
+    with pytest.raises(ValueError, match="another system prompt"):
+        train(load_config(SFTConfig, None, settings))
 
 
 def test_the_recipes_resolve():
@@ -346,6 +360,7 @@ def test_the_recipes_resolve():
     start = Path(shipped.stages[0]["set"]["init_adapter"])
     assert (config.parent / start).is_file() and start.suffix == ".gguf"
     assert "export:" in recipe.describe(config / "recipe_compositional.yaml")
+    assert "table -> export/model.lora.gguf" in recipe.describe(config / "recipe_table.yaml")
 
 
 def test_export_gives_a_gguf_adapter_that_llama_cpp_runs_like_the_hf_model(tmp_path, tiny):

@@ -70,7 +70,7 @@ class SelfCorrectingSource:
                              "candidate_clean": [c.clean for c in choice.candidates]}
         text = choice.chosen.generation.text if choice.chosen is not None else ""
         return Generation(text, first.prompt_tokens, sum(c.generation.completion_tokens for c in choice.candidates),
-                          first.prefill_s, time.monotonic() - started)
+                          first.prefill_s, time.monotonic() - started, first.prompt_style if text else "")
 
     def describe(self) -> dict:
         return {**GgufSource(self.model).describe(), "self_correction": vars(self.settings)}

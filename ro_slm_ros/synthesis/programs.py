@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from ..codegen import POSITION, shifted
 from ..contract import NOISELESS_EPSILON
 from ..profiles import DRONE, RobotProfile
+from ..prompt import program_text
 from ..rehearsal import rehearse
 from .tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step, TakeOff,
                     TaskSpec, Turn, square_leg_headings)
@@ -278,31 +279,8 @@ def compile_program(steps: tuple[Step, ...], comments: bool = False) -> str:
     return "\n".join(body) + "\n"
 
 
-# The table-of-steps style: every instruction is one literal list of (kind, a, b, c) steps and
-# then this loop, the same text for every program. Kinds: "body" (forward, right, up m), "world"
-# (north, east, up m), "turn" (a degrees, clockwise positive), "face" (heading a), "goto" (back to
-# points[a], the position before table step a), "takeoff" and "land".
-TABLE_LOOP = """points = [aw.get_drone_position() for i in range(len(steps) + 1)]
-for i in range(len(steps)):
-    kind, a, b, c = steps[i]
-    x, y, z = aw.get_drone_position()
-    yaw = math.radians(aw.get_yaw())
-    if kind == "takeoff":
-        aw.takeoff()
-    elif kind == "land":
-        aw.land()
-    elif kind == "turn":
-        aw.set_yaw(aw.get_yaw() + a)
-    elif kind == "face":
-        aw.set_yaw(a)
-    elif kind == "goto":
-        aw.fly_to(points[a])
-    elif kind == "world":
-        aw.fly_to([x + a, y + b, z - c])
-    else:
-        aw.fly_to([x + a * math.cos(yaw) - b * math.sin(yaw), y + a * math.sin(yaw) + b * math.cos(yaw), z - c])
-    points[i + 1] = aw.get_drone_position()
-"""
+# The table-of-steps style: the model's answer is one literal list of (kind, a, b, c) steps, and
+# the runtime completes it with prompt.TABLE_LOOP (whose comment lists the kinds).
 
 
 def _entry(kind: str, a="0", b="0", c="0") -> str:
@@ -379,11 +357,14 @@ def table_entries(steps: tuple[Step, ...]) -> list[str]:
 
 
 def compile_table(steps: tuple[Step, ...], comments: bool = False) -> str:
+    """The table answer (not yet a program: ``prompt.program_text`` completes it)."""
     notes = [f"# {i + 1}. {describe(step)}" for i, step in enumerate(steps)] if comments else []
-    return "\n".join(["import math", *notes, "steps = [" + ", ".join(table_entries(steps)) + "]"]) + "\n" + TABLE_LOOP
+    return "\n".join([*notes, "steps = [" + ", ".join(table_entries(steps)) + "]"]) + "\n"
 
 
-PROGRAM_STYLES = ("blocks", "table")
+# Each program style and the prompt style its models are trained and run with
+PROGRAM_STYLE_PROMPTS = {"blocks": "compact", "table": "table"}
+PROGRAM_STYLES = tuple(PROGRAM_STYLE_PROMPTS)
 
 
 def strip_comments(source: str) -> str:
@@ -428,5 +409,5 @@ def verified_program(spec: TaskSpec, comments: bool, style: str = "blocks") -> t
     source = (compile_table if style == "table" else compile_program)(spec.steps, comments=True)
     if not comments:
         source = strip_comments(source)
-    return source, verify(source, spec.transitions)
+    return source, verify(program_text(source, PROGRAM_STYLE_PROMPTS[style]), spec.transitions)
 

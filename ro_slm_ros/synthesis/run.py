@@ -22,7 +22,7 @@ from ..prompt import chat_messages
 from . import rover
 from .decontamination import Decontaminator
 from .language import NUMBER_WORDS, Composer, Realiser
-from .programs import PROGRAM_STYLES, verified_program
+from .programs import PROGRAM_STYLE_PROMPTS, PROGRAM_STYLES, verified_program
 from .teacher import Teacher
 from .tasks import MIN_ALTITUDE_M, SamplerConfig, TaskSampler, TaskSpec, plan_key
 
@@ -45,8 +45,9 @@ class SynthConfig:
     # share of plans drawn as compositional sequences (tasks.TaskSampler.compositional); at 0 the
     # sampler draws exactly what it drew before compositional tasks existed
     compositional_share: float = 0.0
-    # "blocks": one block of code per step (loops for squares, shapes and repetitions); "table":
-    # one literal table of steps and the same fixed loop for every program (programs.TABLE_LOOP)
+    # "blocks": one block of code per step (loops for squares, shapes and repetitions), under the
+    # "compact" prompt; "table": one literal table of steps, under the "table" prompt, that the
+    # runtime completes with its fixed loop (prompt.TABLE_LOOP). Drone data only.
     program_style: str = "blocks"
     # "drone" (the aw tasks above) or "rover" (synthesis/rover.py: gv tasks, drawn by ``rover``)
     profile: str = "drone"
@@ -91,7 +92,13 @@ class SynthConfig:
             raise ValueError(f"unknown profile {config.profile!r}; synthesis knows 'drone' and 'rover'")
         if config.program_style not in PROGRAM_STYLES:
             raise ValueError(f"unknown program_style {config.program_style!r}; styles are {', '.join(PROGRAM_STYLES)}")
+        if config.profile == "rover" and config.program_style != "blocks":
+            raise ValueError("the rover's programs have one style: program_style must stay 'blocks'")
         return config
+
+    def prompt_style(self) -> str:
+        """The prompt style the pairs are written under (their system message)."""
+        return PROFILES[self.profile].tuned_prompt if self.profile == "rover" else PROGRAM_STYLE_PROMPTS[self.program_style]
 
 
 def benchmark_instructions() -> dict[str, str]:
@@ -192,15 +199,16 @@ class Admission:
         return True
 
 
-def chat_row(instruction: str, code: str, meta: dict, profile: str = "drone") -> dict:
-    system = chat_messages("", PROFILES[profile].tuned_prompt)[0]
+def chat_row(instruction: str, code: str, meta: dict, prompt_style: str = "compact") -> dict:
+    system = chat_messages("", prompt_style)[0]
     return {"messages": [system, {"role": "user", "content": instruction}, {"role": "assistant", "content": code}],
             "meta": meta}
 
 
 def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teacher: Teacher | None = None) -> dict:
-    if teacher is not None and config.profile != "drone":
-        raise ValueError("the LLM teacher writes and verifies drone programs only; use it with profile: drone")
+    if teacher is not None and (config.profile != "drone" or config.program_style != "blocks"):
+        raise ValueError("the LLM teacher writes and verifies whole drone programs only: "
+                         "use it with profile: drone and program_style: blocks")
     rng = random.Random(seed)
     plans, rejected = sample_plans(config, rng)
     realiser = Realiser(rng)
@@ -236,7 +244,7 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
                     if form is not None:  # compositional rows name their wording form and what they contain
                         meta["form"] = form
                         meta["forms"] = sorted(set(spec.forms) | set(tags))
-                    rows[split].append(chat_row(instruction, code, meta, config.profile))
+                    rows[split].append(chat_row(instruction, code, meta, config.prompt_style()))
     teacher_stats = _teach(teacher, config, rows, admission, rng, seed, len(plans)) if teacher else None
     out.mkdir(parents=True, exist_ok=True)
     for split, items in rows.items():

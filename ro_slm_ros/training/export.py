@@ -15,6 +15,7 @@ import tarfile
 from pathlib import Path
 
 from ..profiles import DRONE, RobotProfile
+from ..prompt import program_text
 from ..rehearsal import rehearse
 from .common import CACHE, base_gguf, hf_base_dir, load_base, prompt_ids
 
@@ -187,7 +188,8 @@ def hf_programs(adapter_dir: Path, base: str, instructions: list[str], prompt_st
             ids = torch.tensor([prompt_ids(tokenizer, instruction, prompt_style)])
             output = model.generate(ids, max_new_tokens=max_new_tokens, do_sample=False,
                                     eos_token_id=tokenizer.eos_token_id, pad_token_id=tokenizer.eos_token_id)
-            programs.append(tokenizer.decode(output[0, ids.shape[1]:], skip_special_tokens=True).strip())
+            answer = tokenizer.decode(output[0, ids.shape[1]:], skip_special_tokens=True).strip()
+            programs.append(program_text(answer, prompt_style))
     return programs
 
 

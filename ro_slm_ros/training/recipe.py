@@ -38,13 +38,23 @@ class SynthStep:
     config: str = setting("config/synth.yaml", "synthesis YAML (roslm synth --config)")
     seed: int = setting(0, "synthesis seed")
     plans: int = setting(0, "distinct plans (0: the config's)")
+    program_style: str = setting("", "the programs' style, blocks or table (empty: the config's)")
+
+    def settings(self):
+        """The SynthConfig this step synthesises with."""
+        from ..synthesis.run import SynthConfig
+
+        overrides = {"plans": self.plans} if self.plans else {}
+        if self.program_style:
+            overrides["program_style"] = self.program_style
+        return SynthConfig.load(Path(self.config), overrides)
 
 
 @dataclass
 class Stage:
     name: str = setting("", "folder name under OUT, and how later stages and export refer to it")
     kind: str = setting("sft", "sft or grpo")
-    synth: dict = setting({}, "the stage's dataset: SynthStep settings (config, seed, plans)")
+    synth: dict = setting({}, "the stage's dataset: SynthStep settings (config, seed, plans, program_style)")
     train: str = setting("config/train_sft.yaml", "base training config of the stage")
     init_from: str = setting("", "an earlier stage whose adapter this stage continues (empty: a fresh LoRA)")
     set: dict = setting({}, "settings over the training config, as with --set")
@@ -87,14 +97,14 @@ def load_recipe(path: Path) -> Recipe:
 
 
 def dataset_dir(out: Path, synth: SynthStep) -> Path:
-    name = f"{Path(synth.config).stem}-s{synth.seed}" + (f"-p{synth.plans}" if synth.plans else "")
+    name = f"{Path(synth.config).stem}-s{synth.seed}" + (f"-p{synth.plans}" if synth.plans else "") + \
+        (f"-{synth.program_style}" if synth.program_style else "")
     return out / "data" / name
 
 
 def resolve(recipe: Recipe, out: Path) -> Plan:
     """Every stage's settings checked and resolved before anything runs (a typo fails in a second, not
     after an hour of training)."""
-    from ..synthesis.run import SynthConfig
     from .grpo import GRPOConfig
     from .sft import SFTConfig
 
@@ -110,10 +120,13 @@ def resolve(recipe: Recipe, out: Path) -> Plan:
         if stage.kind == "grpo" and not stage.init_from:
             raise ValueError(f"stage {stage.name}: a grpo stage starts from an earlier stage (init_from)")
         synth = load_config(SynthStep, None, stage.synth)
-        synth_profile = SynthConfig.load(Path(synth.config)).profile
-        if synth_profile != recipe.profile:
-            raise ValueError(f"stage {stage.name}: {synth.config} synthesises {synth_profile} programs, "
+        synth_config = synth.settings()
+        if synth_config.profile != recipe.profile:
+            raise ValueError(f"stage {stage.name}: {synth.config} synthesises {synth_config.profile} programs, "
                              f"the recipe is for the {recipe.profile}")
+        if synth_config.prompt_style() != recipe.prompt_style:
+            raise ValueError(f"stage {stage.name}: its pairs are written under prompt style "
+                             f"{synth_config.prompt_style()!r}, the recipe trains {recipe.prompt_style!r}")
         if stage.kind == "grpo" and recipe.profile != "drone":
             raise ValueError(f"stage {stage.name}: the GRPO execution reward scores drone programs only")
         data = dataset_dir(out, synth)
@@ -172,13 +185,11 @@ class Log:
 
 def synthesize_once(synth: SynthStep, data: Path, git: dict) -> dict:
     """The dataset, synthesised unless its stats.json says it is there; returns its stats."""
-    from ..synthesis.run import SynthConfig, base_tokenizer, synthesize
+    from ..synthesis.run import base_tokenizer, synthesize
     from .common import base_gguf
 
     stats_file = data / "stats.json"
-    config = SynthConfig.load(Path(synth.config))
-    if synth.plans:
-        config.plans = synth.plans
+    config = synth.settings()
     if stats_file.is_file():
         stats = json.loads(stats_file.read_text())
         if stats.get("config") != json.loads(json.dumps(asdict(config))) or stats.get("seed") != synth.seed:
@@ -240,6 +251,7 @@ def run(recipe_path: Path, out: Path, callbacks: list | None = None) -> dict:
         built = data / "recipe_dataset.json"
         manifest["datasets"][data.name] = {
             "path": str(data), "synth_config": synth.config, "seed": synth.seed, "plans": stats.get("plans"),
+            "program_style": stats.get("config", {}).get("program_style", "blocks"),
             "pairs": stats.get("pairs"), "sha256": stats.get("sha256"),
             "built_at_commit": json.loads(built.read_text()).get("commit") if built.is_file() else None}
         manifest["dataset_sha256"] = {name: (d["sha256"] or {}).get("train") for name, d in manifest["datasets"].items()}

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 from ..chat_endpoint import ChatEndpoint, ChatEndpointError
 from ..executor import strip_code_fences
+from ..prompt import program_text
 from ..rehearsal import rehearse
 from ..scoring import STRICT, score_flight
 
@@ -61,16 +62,17 @@ class JudgeReward:
         return float(verdict.group(1))
 
 
-def completion_text(completion) -> str:
-    """A TRL completion: plain text, or a conversational list of messages (the assistant's turn)."""
+def completion_program(completion, prompt_style: str) -> str:
+    """The program of a TRL completion (plain text, or a conversational list of messages: the
+    assistant's turn) written under ``prompt_style``."""
     if isinstance(completion, list):
-        return "".join(message.get("content") or "" for message in completion)
-    return completion
+        completion = "".join(message.get("content") or "" for message in completion)
+    return program_text(completion, prompt_style)
 
 
 def _execution(config):
     def execution(completions, plan, **_) -> list[float]:
-        return [execution_reward(completion_text(c), json.loads(p) if isinstance(p, str) else p)
+        return [execution_reward(completion_program(c, config.prompt_style), json.loads(p) if isinstance(p, str) else p)
                 for c, p in zip(completions, plan)]
 
     return execution, None
@@ -81,7 +83,8 @@ def _judge(config):
                                               config.judge_api_key or None))
 
     def llm_judge(completions, instruction, reference, **_) -> list[float]:
-        return [judge(i, r, completion_text(c)) for c, i, r in zip(completions, instruction, reference)]
+        return [judge(i, program_text(r, config.prompt_style), completion_program(c, config.prompt_style))
+                for c, i, r in zip(completions, instruction, reference)]
 
     return llm_judge, judge
 

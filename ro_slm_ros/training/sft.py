@@ -16,6 +16,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..prompt import chat_messages
 from .common import (config_digest, use_bf16, encode_pair, last_checkpoint, load_base, on_cpu, pair_of, read_jsonl,
                      run_files_callback, save_config, set_threads, setting, step_history, write_curve)
 from .export import import_adapter
@@ -78,6 +79,12 @@ def datasets(config: SFTConfig, tokenizer):
     if config.max_train_examples:
         train_rows = random.Random(config.seed).sample(train_rows, min(config.max_train_examples, len(train_rows)))
     val_rows = read_jsonl(Path(config.dataset) / "val.jsonl")[:config.val_examples]
+    # a table answer under a whole-program prompt (or the reverse) would train a model that the
+    # runtime then completes wrongly
+    expected = chat_messages("", config.prompt_style)[0]["content"]
+    if any(row["messages"][0]["content"] != expected for row in train_rows + val_rows):
+        raise ValueError(f"{config.dataset} was written under another system prompt than prompt_style "
+                         f"{config.prompt_style!r}: synthesise it with the matching program_style")
     train_set = encode_rows(train_rows, tokenizer, config)
     val_set = encode_rows(val_rows, tokenizer, config)
     if not train_set:
