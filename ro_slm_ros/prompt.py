@@ -116,6 +116,7 @@ def program_text(answer: str, prompt_style: str) -> str:
     code = strip_code_fences(answer)
     return f"import math\n{code}\n{TABLE_LOOP}" if prompt_style in TABLE_STYLES else code
 
+
 ROVER_WORKED_EXAMPLES: tuple[tuple[str, str], ...] = (
     (
         "Drive a square with 1.5 meter sides, turning left at each corner.",

@@ -68,9 +68,10 @@ class SelfCorrectingSource:
         self.last_details = {**choice.to_dict(), "rejected": choice.chosen is None, "first_code": first.code,
                              "candidate_codes": [c.generation.code for c in choice.candidates],
                              "candidate_clean": [c.clean for c in choice.candidates]}
-        text = choice.chosen.generation.text if choice.chosen is not None else ""
-        return Generation(text, first.prompt_tokens, sum(c.generation.completion_tokens for c in choice.candidates),
-                          first.prefill_s, time.monotonic() - started, first.prompt_style if text else "")
+        chosen = choice.chosen.generation if choice.chosen is not None else Generation("", 0, 0, 0.0, 0.0)
+        tokens = sum(c.generation.completion_tokens for c in choice.candidates)
+        return Generation(chosen.text, first.prompt_tokens, tokens, first.prefill_s, time.monotonic() - started,
+                          chosen.prompt_style)
 
     def describe(self) -> dict:
         return {**GgufSource(self.model).describe(), "self_correction": vars(self.settings)}
