@@ -124,16 +124,23 @@ class Sitl:
 
 
 class MeasuredVehicle(MavlinkVehicle):
-    """Records, for every skill that returns, how far from its target and how fast the vehicle was."""
+    """Records, for every skill that returns, how far from its target and how fast the vehicle was
+    in the telemetry sample that ended the skill: the last one its own thread read (a fresh read
+    could be a later sample, and other threads read state too)."""
 
     def __init__(self, *args, **kwargs):
+        self._last_read = threading.local()
         super().__init__(*args, **kwargs)
         self.ends: list[dict] = []
 
+    def state(self):
+        self._last_read.state = super().state()
+        return self._last_read.state
+
     def _measure(self, skill: str, target_position, target_yaw, started: float) -> None:
-        state = self.state()
+        state = self._last_read.state
         end = {"skill": skill, "duration_s": round(time.monotonic() - started, 2),
-               "speed_m_s": round(state.speed, 3), "yaw_rate_deg_s": round(state.yaw_rate_deg_s, 2)}
+               "speed_m_s": state.speed, "yaw_rate_deg_s": state.yaw_rate_deg_s}
         if target_position is not None:
             end["distance_m"] = round(math.dist(state.position, target_position), 3)
         if target_yaw is not None:
