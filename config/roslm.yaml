@@ -24,6 +24,8 @@
     model.seed: 0
     # draft this many tokens per step by prompt lookup (n-gram speculative decoding, verified by the model: greedy output is unchanged); 0 is off
     model.prompt_lookup_tokens: 0
+    # constrain decoding to the program language's GBNF grammar, derived from the profile's skill contract (ro_slm_ros/grammar.py): only existing skills and functions can be written; off by default, see docs/results.md for its measured cost
+    model.grammar: false
     # self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight
     model.max_candidates: 2
     # self-correction: seconds after which no further program is drawn

@@ -1,4 +1,4 @@
-# roslm synth settings for the second compositional stage (config/recipe_compositional.yaml): the
+# roslm synth settings for the second compositional stage (config/recipe_compositional2.yaml): the
 # mix of config/synth_compositional.yaml with more of the step kinds the dev suite's categories
 # show weakest after the first stage (shapes other than squares, repetition counts, returns), and
 # more one- and two-step plans, where a shape or a repetition is the whole instruction.

@@ -47,6 +47,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("model.max_tokens", 384, "most tokens generated per program"),
     ParamSpec("model.seed", 0, "sampling seed"),
     ParamSpec("model.prompt_lookup_tokens", 0, "draft this many tokens per step by prompt lookup (n-gram speculative decoding, verified by the model: greedy output is unchanged); 0 is off"),
+    ParamSpec("model.grammar", False, "constrain decoding to the program language's GBNF grammar, derived from the profile's skill contract (ro_slm_ros/grammar.py): only existing skills and functions can be written; off by default, see docs/results.md for its measured cost"),
     ParamSpec("model.max_candidates", CorrectionSettings.max_candidates, "self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight"),
     ParamSpec("model.correction_budget_s", CorrectionSettings.budget_s, "self-correction: seconds after which no further program is drawn"),
     ParamSpec("model.correction_temperature", CorrectionSettings.temperature, "self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...)"),

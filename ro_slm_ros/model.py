@@ -10,6 +10,8 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from . import config
+from .grammar import program_grammar
+from .profiles import PROFILES
 from .prompt import chat_messages, program_text
 
 
@@ -73,10 +75,11 @@ class LlamaCppModel:
 
     def __init__(self, model_path: Path, lora_path: Path | None = None, prompt_style: str = "gsce",
                  n_threads: int = 2, n_ctx: int = 2048, temperature: float = 0.0,
-                 max_tokens: int = 384, seed: int = 0, prompt_lookup_tokens: int = 0):
+                 max_tokens: int = 384, seed: int = 0, prompt_lookup_tokens: int = 0, grammar: str = ""):
         """``prompt_lookup_tokens``: draft this many tokens by prompt lookup (n-gram matches in the
-        text so far; the model verifies them, so greedy output is unchanged); 0 drafts none."""
-        from llama_cpp import Llama
+        text so far; the model verifies them, so greedy output is unchanged); 0 drafts none.
+        ``grammar``: GBNF text that every answer must match (``grammar.program_grammar``); empty: none."""
+        from llama_cpp import Llama, LlamaGrammar
         from llama_cpp.llama_speculative import LlamaPromptLookupDecoding
 
         for path in (model_path, lora_path):
@@ -87,6 +90,8 @@ class LlamaCppModel:
         self.prompt_style = prompt_style
         self.temperature = temperature
         self.max_tokens = max_tokens
+        self.grammar = grammar
+        self._grammar = LlamaGrammar.from_string(grammar) if grammar else None
         _route_llama_log()
         with contextlib.redirect_stderr(io.StringIO()):  # the Python side of the verbose load report
             self._llm = Llama(model_path=str(model_path), lora_path=str(lora_path) if lora_path else None,
@@ -109,7 +114,8 @@ class LlamaCppModel:
             lora_path = None
         return cls(path, lora_path, choice.prompt_style, params["model.n_threads"],
                    params["model.n_ctx"], params["model.temperature"], params["model.max_tokens"],
-                   params["model.seed"], params["model.prompt_lookup_tokens"])
+                   params["model.seed"], params["model.prompt_lookup_tokens"],
+                   program_grammar(PROFILES[params["robot.profile"]].api) if params["model.grammar"] else "")
 
     def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
         started = time.monotonic()
@@ -119,7 +125,7 @@ class LlamaCppModel:
         stream = self._llm.create_chat_completion(
             messages=chat_messages(instruction, self.prompt_style),
             temperature=self.temperature if temperature is None else temperature,
-            max_tokens=self.max_tokens, seed=seed, stream=True)
+            max_tokens=self.max_tokens, seed=seed, grammar=self._grammar, stream=True)
         for chunk in stream:
             delta = chunk["choices"][0]["delta"].get("content")
             if delta:

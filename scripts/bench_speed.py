@@ -5,12 +5,13 @@
 Configurations: ``raw`` (the base GGUF with no adapter, teacher-forced one token at a time through
 fixed program text, so that it measures llama.cpp's decode alone), ``merged`` (the node's default:
 the adapter merged into the base), ``adapter`` (base + adapter at run time,
-``model.merge_adapter: false``) and ``lookup`` (the merged model drafting ``--lookup-tokens`` tokens
-by prompt lookup, ``model.prompt_lookup_tokens``). Each configuration is loaded in turn, for its load time (for
+``model.merge_adapter: false``), ``lookup`` (the merged model drafting ``--lookup-tokens`` tokens
+by prompt lookup, ``model.prompt_lookup_tokens``) and ``grammar`` (the merged model decoding under
+the program grammar, ``model.grammar``). Each configuration is loaded in turn, for its load time (for
 ``merged``, hashing the base and the adapter to find the cached merge included) and its peak RSS
 (the process's RSS before any model, plus the rise of its peak while this one loads and writes one
 untimed program; that program also puts the system prompt in the KV cache, as in a running node).
-Then each of the first N basic and advanced tasks runs on ``merged``, ``adapter`` and ``lookup``, in
+Then each of the first N basic and advanced tasks runs on every configuration but ``raw``, in
 an order that rotates from task to task, with one raw decode before it, so that a busy machine slows all of them alike.
 A task's time is the node's time to a verified program: ``correction.choose`` with the node's
 settings (generation, pre-flight, the consistency check and any extra candidates).
@@ -36,7 +37,7 @@ from ro_slm_ros.prompt import chat_messages
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
 SUITES = ("basic", "advanced")
-NODE_CONFIGS = ("merged", "adapter", "lookup")
+NODE_CONFIGS = ("merged", "adapter", "lookup", "grammar")
 RAW_TOKENS = 128  # about one program of the shipped model
 WARM_UP = "Climb 2 m, then turn right 90 degrees."  # in no suite
 
@@ -111,8 +112,13 @@ def main() -> None:
     parser.add_argument("--params", type=Path, help="ROS params file (default: the shipped config/roslm.yaml)")
     parser.add_argument("--lookup-tokens", type=int, default=10,
                         help="prompt-lookup draft length of the lookup configuration (default 10)")
+    parser.add_argument("--configs", default=",".join(NODE_CONFIGS),
+                        help=f"node configurations to alternate, comma-separated (default {','.join(NODE_CONFIGS)})")
     parser.add_argument("--json", type=Path, help="also write the figures to this file")
     args = parser.parse_args()
+    configs = tuple(name for name in NODE_CONFIGS if name in args.configs.split(","))
+    if not configs or set(args.configs.split(",")) - set(NODE_CONFIGS):
+        parser.error(f"--configs takes names from {', '.join(NODE_CONFIGS)}")
 
     params = config.load_params(args.params)
     if args.threads:
@@ -134,6 +140,7 @@ def main() -> None:
         "adapter": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": False})),
         "lookup": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": True,
                                                                     "model.prompt_lookup_tokens": args.lookup_tokens})),
+        "grammar": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": True, "model.grammar": True})),
     }
     runner = MissionRunner(SimulatedVehicle(BENCHMARK_START), config.safety_limits(params),
                            config.execution_limits(params))
@@ -144,6 +151,8 @@ def main() -> None:
     baseline_mb = figures["baseline_rss_mb"] = rss_mb("VmRSS")
     models = {}
     for name, load in loaders.items():
+        if name != "raw" and name not in configs:
+            continue
         before_mb = rss_mb("VmRSS")
         reset_peak_rss()
         loading = time.perf_counter()
@@ -158,17 +167,17 @@ def main() -> None:
                                     "peak_rss_mb": baseline_mb + rss_mb("VmHWM") - before_mb}
 
     raw_rates: list[float] = []
-    rows: dict[str, dict[str, list[dict]]] = {name: {suite: [] for suite in SUITES} for name in NODE_CONFIGS}
+    rows: dict[str, dict[str, list[dict]]] = {name: {suite: [] for suite in SUITES} for name in configs}
     for suite in SUITES:
         for number, task in enumerate(tasks[suite]):
             raw_rates.append(models["raw"].decode_rate())
-            shift = number % len(NODE_CONFIGS)
-            for name in NODE_CONFIGS[shift:] + NODE_CONFIGS[:shift]:
+            shift = number % len(configs)
+            for name in configs[shift:] + configs[:shift]:
                 rows[name][suite].append(node_task(models[name], runner, params, task.instruction))
 
     raw_rate = statistics.median(raw_rates)
     figures["configs"]["raw"]["decode_tokens_per_s"] = raw_rate
-    for name in NODE_CONFIGS:
+    for name in configs:
         entry = figures["configs"][name]
         entry["suites"] = {suite: summarise(rows[name][suite]) for suite in SUITES}
         entry["decode_tokens_per_s"] = summarise(rows[name]["basic"] + rows[name]["advanced"])["decode_tokens_per_s"]
@@ -189,7 +198,7 @@ def main() -> None:
                      f"{summary['verified']:>3d}/{summary['n']:<4d} {summary['median_completion_tokens']:6.0f}")
         print(line)
     print(f"peak MB: the process before any model ({baseline_mb:.0f} MB) plus the configuration's own rise; "
-          f"with all three loaded: {figures['process_peak_rss_mb']:.0f} MB")
+          f"with all loaded: {figures['process_peak_rss_mb']:.0f} MB")
     if args.json:
         args.json.write_text(json.dumps(figures, indent=2) + "\n")
         print(f"wrote {args.json}")

@@ -19,9 +19,9 @@ from ..scoring import STRICT, score_flight
 PARTIAL_CREDIT = 0.8  # a partial match earns at most this much, so a full match always ranks first
 
 
-def execution_reward(completion: str, expected: list[list[float]]) -> float:
+def execution_reward(program: str, expected: list[list[float]]) -> float:
     """1 for a full strict match, PARTIAL_CREDIT x Completeness otherwise, 0 for code that fails."""
-    flight = rehearse(strip_code_fences(completion))
+    flight = rehearse(program)
     if flight.error is not None:
         return 0.0
     score = score_flight(flight, [expected], STRICT)

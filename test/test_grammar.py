@@ -1,0 +1,97 @@
+"""The program grammar (ro_slm_ros/grammar.py) in llama.cpp's own grammar engine, on the shipped
+model's vocabulary: it accepts every program synthesis writes, refuses what the executor refuses at
+the syntax and name level, and under greedy decoding leaves a grammatical program unchanged."""
+import json
+
+import llama_cpp
+import pytest
+
+from ro_slm_ros import config, contract, rover_contract
+from ro_slm_ros.grammar import GrammarMatcher, program_grammar
+from ro_slm_ros.model import LlamaCppModel
+from ro_slm_ros.profiles import PROFILES
+from ro_slm_ros.synthesis.run import SynthConfig, synthesize
+
+SHIPPED = config.model_choice(config.DEFAULTS)
+
+
+@pytest.fixture(scope="module")
+def vocabulary() -> llama_cpp.Llama:
+    return llama_cpp.Llama(model_path=str(SHIPPED.path), vocab_only=True, verbose=False)
+
+
+@pytest.fixture(scope="module")
+def drone(vocabulary) -> GrammarMatcher:
+    return GrammarMatcher(vocabulary, program_grammar(contract.API))
+
+
+def _programs(tmp_path, **settings) -> list[str]:
+    synthesize(SynthConfig(plans=80, compositional_share=0.7, **settings), tmp_path, seed=4)
+    rows = [json.loads(line) for line in (tmp_path / "train.jsonl").read_text().splitlines()]
+    return sorted({row["messages"][2]["content"] for row in rows})
+
+
+@pytest.mark.parametrize("settings", [{}, {"program_style": "table"}, {"profile": "rover"}],
+                         ids=["drone", "drone-table", "rover"])
+def test_every_synthesised_program_is_in_its_profiles_grammar(vocabulary, tmp_path, settings):
+    api = rover_contract.API if settings.get("profile") == "rover" else contract.API
+    matcher = GrammarMatcher(vocabulary, program_grammar(api))
+    programs = _programs(tmp_path, **settings)
+    assert len(programs) > 40
+    refused = {program: where for program in programs if (where := matcher.first_refused(program)) is not None}
+    assert not refused, [where[-200:] for where in refused.values()][:3]
+
+
+@pytest.mark.parametrize("program, refused_at", [
+    ("import os", "import os"),
+    ("aw.goto([1, 2, 3])", "aw.goto"),
+    ("aw.fly_to([1, 2, 3], 4)", "aw.fly_to([1, 2, 3],"),
+    ("aw.takeoff(1)", "aw.takeoff(1"),
+    ("gv.move(1, 0)", "gv."),
+    ("x = aw._vehicle", "x = aw._"),
+    ("x = math.system(1)", "x = math.system"),
+    ("while True:\n    pass", "while True"),
+    ("def f():\n    pass", "def f"),
+    ("f = lambda: 1", "f = lambda:"),
+    ("x = {1: 2}", "x = {"),
+    ("x = [1, 2][0:1]", "x = [1, 2][0:"),
+    ("x = aw.get_yaw(", "x = aw.get_yaw(<end>"),
+    ("for i in range(3):\naw.land()", "for i in range(3):\naw"),
+])
+def test_the_grammar_refuses_what_the_program_language_has_not(drone, program, refused_at):
+    """``refused_at``: the text up to and including the first token the grammar refuses."""
+    assert drone.first_refused(program) == refused_at
+
+
+def test_the_rover_grammar_has_the_rover_skills_and_not_the_drones(vocabulary):
+    rover = GrammarMatcher(vocabulary, program_grammar(rover_contract.API))
+    assert rover.first_refused("x, y, yaw = gv.get_pose()\ngv.move(1.5, 0)\ngv.turn(-90)") is None
+    assert rover.first_refused("aw.takeoff()") is not None
+
+
+@pytest.mark.parametrize("profile, instructions", [
+    ("drone", ["Take off and fly 5 metres north.", "Turn to face east, then climb 2 m."]),
+    ("rover", ["Drive forward 2 metres, then turn left 90 degrees."]),
+])
+def test_greedy_decoding_under_the_grammar_writes_the_same_grammatical_program(vocabulary, profile, instructions):
+    """The grammar only masks tokens, so a greedy program that is already in the grammar comes out
+    unchanged: ``model.grammar`` costs speed and changes nothing that was grammatical."""
+    params = dict(config.DEFAULTS, **{"robot.profile": profile, "model.n_threads": 1})
+    matcher = GrammarMatcher(vocabulary, program_grammar(PROFILES[profile].api))
+    free = LlamaCppModel.from_params(params)
+    constrained = LlamaCppModel.from_params(dict(params, **{"model.grammar": True}))
+    assert free.grammar == "" and constrained.grammar == program_grammar(PROFILES[profile].api)
+    for instruction in instructions:
+        program = free.generate(instruction).text
+        assert matcher.first_refused(program) is None, program
+        assert constrained.generate(instruction).text == program
+
+
+def test_decoding_follows_the_grammar_it_is_given():
+    """Under the rover's grammar the drone model cannot write its own ``aw`` calls."""
+    instruction = "Take off and fly 5 metres north."
+    drone = LlamaCppModel(SHIPPED.path, SHIPPED.lora_path, SHIPPED.prompt_style, n_threads=1, max_tokens=48)
+    assert "aw." in drone.generate(instruction).text
+    under_rover = LlamaCppModel(SHIPPED.path, SHIPPED.lora_path, SHIPPED.prompt_style, n_threads=1, max_tokens=48,
+                                grammar=program_grammar(rover_contract.API))
+    assert "aw." not in under_rover.generate(instruction).text
