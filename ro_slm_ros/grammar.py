@@ -3,7 +3,7 @@
 ``program_grammar(api)`` derives it from a profile's skill contract (each skill's name and arity)
 and the executor's whitelists (``math`` functions and constants, builtins), so decoding can only
 write calls that exist. It covers the syntax of docs/program-language.md that the fine-tuned models
-write, with blocks nested at most ``MAX_BLOCK_DEPTH`` deep and one statement per line; the executor
+write, in at most ``MAX_BLOCK_DEPTH`` indentation levels and one statement per line; the executor
 still checks everything (names, bounds, the rest of the whitelist) after decoding.
 """
 from __future__ import annotations
@@ -96,7 +96,7 @@ def program_grammar(api: SkillApi) -> str:
         f"{_factored({f'{name}(': call_rest for name in BUILTINS})}",
         "arguments ::= expr (\",\" ws expr)*",
         "name ::= [a-zA-Z] [a-zA-Z0-9_]*",
-        "number ::= ([0-9]+ (\".\" [0-9]*)? | \".\" [0-9]+) ([eE] [-+]? [0-9]+)?",
+        "number ::= ((\"0\" | [1-9] [0-9]*) (\".\" [0-9]*)? | \".\" [0-9]+) ([eE] [-+]? [0-9]+)?",  # 090 is a syntax error in Python
         "string ::= \"\\\"\" [^\"\\\\\\n]* \"\\\"\" | \"'\" [^'\\\\\\n]* \"'\"",
         "fstring ::= \"f\\\"\" ([^\"{}\\\\\\n] | \"{\" expr format-spec? \"}\")* \"\\\"\"",
         "format-spec ::= \":\" [<>^]? [0-9]? [0-9]? (\".\" [0-9] [0-9]?)? [fdeg%]?",

@@ -5,6 +5,8 @@
 Under greedy decoding the grammar only masks tokens, so a first program that is already in the
 grammar is exactly what the model writes with ``model.grammar`` on; only the refused ones can
 change. That bounds what the grammar can do to the evaluation's single-pass score without running it.
+The evaluation records each program with its markdown fences and surrounding whitespace stripped,
+which the model's raw answer may still have; the shipped models write neither.
 """
 from __future__ import annotations
 
@@ -32,12 +34,14 @@ def main() -> None:
     for suite, scored in results["suites"].items():
         refused = []
         for task in scored["tasks"]:
-            first = (task.get("correction") or {}).get("candidate_codes", [task["code"]])[0]
+            correction = task.get("correction") or {}
+            first = correction.get("candidate_codes", [task["code"]])[0]
             if (where := matcher.first_refused(first or "")) is not None:
-                refused.append((task["id"], task["strict"]["success"], where[-80:]))
+                refused.append((task["id"], correction.get("first_strict_success", task["strict"]["success"]),
+                                where[-80:]))
         print(f"{suite}: {len(scored['tasks']) - len(refused)} of {len(scored['tasks'])} first programs in the grammar")
         for task_id, success, where in refused:
-            print(f"  {task_id} ({'strict success' if success else 'failed'}) refused at: {where!r}")
+            print(f"  {task_id} ({'single-pass success' if success else 'failed'}) refused at: {where!r}")
 
 
 if __name__ == "__main__":

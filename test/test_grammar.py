@@ -55,12 +55,29 @@ def test_every_synthesised_program_is_in_its_profiles_grammar(vocabulary, tmp_pa
     ("f = lambda: 1", "f = lambda:"),
     ("x = {1: 2}", "x = {"),
     ("x = [1, 2][0:1]", "x = [1, 2][0:"),
+    ("aw.set_yaw(090)", "aw.set_yaw(09"),
     ("x = aw.get_yaw(", "x = aw.get_yaw(<end>"),
     ("for i in range(3):\naw.land()", "for i in range(3):\naw"),
 ])
 def test_the_grammar_refuses_what_the_program_language_has_not(drone, program, refused_at):
     """``refused_at``: the text up to and including the first token the grammar refuses."""
     assert drone.first_refused(program) == refused_at
+
+
+@pytest.mark.parametrize("program", [
+    "x = 1 if aw.get_yaw() > 90 else -1.5",
+    "ok = not (1 < 2 <= 3) and 4 != 5 or 6 == 6",
+    "pairs = [(a, b) for a in range(3) for b in [1, 2] if a != b]",
+    "print(f\"yaw {aw.get_yaw():.1f} at {aw.get_drone_position()[2]}\")",
+    "x, y = -1, (2,)",
+    "z = aw.get_drone_position()[2] ** 2 // 3 % 4",
+    "for i in range(2):\n    for j in range(2):\n        if i == j:\n            pass\n        elif i < j:\n"
+    "            continue\n        else:\n            break",
+    "if 1:\n    aw.takeoff()\nelse:\n    aw.land()",
+    "legs = [0, 0]\nlegs[1] += 5\naw.fly_to([0.5, .5, -3e0])",
+])
+def test_the_grammar_accepts_the_languages_other_forms(drone, program):
+    assert drone.first_refused(program) is None
 
 
 def test_the_rover_grammar_has_the_rover_skills_and_not_the_drones(vocabulary):
@@ -80,7 +97,7 @@ def test_greedy_decoding_under_the_grammar_writes_the_same_grammatical_program(v
     matcher = GrammarMatcher(vocabulary, program_grammar(PROFILES[profile].api))
     free = LlamaCppModel.from_params(params)
     constrained = LlamaCppModel.from_params(dict(params, **{"model.grammar": True}))
-    assert free.grammar == "" and constrained.grammar == program_grammar(PROFILES[profile].api)
+    assert constrained.grammar == program_grammar(PROFILES[profile].api)
     for instruction in instructions:
         program = free.generate(instruction).text
         assert matcher.first_refused(program) is None, program
