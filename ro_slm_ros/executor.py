@@ -339,12 +339,12 @@ class _Continue(Exception):
     pass
 
 
-_BINARY = {
+BINARY_OPERATIONS = {
     ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
     ast.Div: lambda a, b: a / b, ast.FloorDiv: lambda a, b: a // b, ast.Mod: lambda a, b: a % b,
     ast.Pow: lambda a, b: a ** b,
 }
-_COMPARE = {
+COMPARISONS = {
     ast.Eq: lambda a, b: a == b, ast.NotEq: lambda a, b: a != b, ast.Lt: lambda a, b: a < b,
     ast.LtE: lambda a, b: a <= b, ast.Gt: lambda a, b: a > b, ast.GtE: lambda a, b: a >= b,
 }
@@ -508,7 +508,7 @@ class Interpreter:
                 self._walked(left, node)
                 self._walked(right, node)
                 try:
-                    if not _COMPARE[type(op)](left, right):
+                    if not COMPARISONS[type(op)](left, right):
                         return False
                 except (TypeError, RecursionError) as err:
                     raise ProgramError(str(err), node) from None
@@ -616,7 +616,7 @@ class Interpreter:
         if isinstance(op, ast.Pow) and (abs(right) > 64 or abs(left) > 1e6):
             raise ProgramError("exponent or base too large", node)
         try:
-            return _bounded(_BINARY[type(op)](left, right), node)
+            return _bounded(BINARY_OPERATIONS[type(op)](left, right), node)
         except ZeroDivisionError:
             raise ProgramError("division by zero", node) from None
         except (OverflowError, ValueError, TypeError) as err:

@@ -1,23 +1,42 @@
 """The program language as a GBNF grammar, for grammar-constrained decoding in llama.cpp.
 
 ``program_grammar(api)`` derives it from a profile's skill contract (each skill's name and arity)
-and the executor's whitelists (``math`` functions and constants, builtins), so decoding can only
+and the executor's whitelists and operator tables (``math`` functions and constants, builtins,
+arithmetic and comparisons), so decoding can only
 write calls that exist. It covers the syntax of docs/program-language.md that the fine-tuned models
 write, in at most ``MAX_BLOCK_DEPTH`` indentation levels and one statement per line; the executor
 still checks everything (names, bounds, the rest of the whitelist) after decoding.
 """
 from __future__ import annotations
 
+import ast
 import ctypes
 import os
 
 from .contract import SkillApi
-from .executor import BUILTINS, MATH_CONSTANTS, MATH_FUNCTIONS
+from .executor import BINARY_OPERATIONS, BUILTINS, COMPARISONS, MATH_CONSTANTS, MATH_FUNCTIONS
 
 MAX_BLOCK_DEPTH = 4
 INDENT = "    "
-AUGMENTED_OPERATORS = ("+=", "-=", "*=", "/=", "//=", "%=", "**=")
-BINARY_OPERATORS = ("+", "-", "*", "/", "//", "%", "**", "==", "!=", "<", "<=", ">", ">=", "and", "or")
+
+
+def _symbol(operator: ast.AST) -> str:
+    """How Python writes an operator node (``ast.FloorDiv()`` -> ``//``)."""
+    a, b = ast.Name("a"), ast.Name("b")
+    if isinstance(operator, ast.operator):
+        expression = ast.BinOp(a, operator, b)
+    elif isinstance(operator, ast.boolop):
+        expression = ast.BoolOp(operator, [a, b])
+    else:
+        expression = ast.Compare(a, [operator], [b])
+    return ast.unparse(expression).split()[1]
+
+
+# the operators the executor evaluates, as they are written
+ARITHMETIC = tuple(_symbol(operator()) for operator in BINARY_OPERATIONS)
+AUGMENTED_OPERATORS = tuple(f"{symbol}=" for symbol in ARITHMETIC)
+BINARY_OPERATORS = (*ARITHMETIC, *(_symbol(operator()) for operator in COMPARISONS),
+                    _symbol(ast.And()), _symbol(ast.Or()))
 
 
 def _literal(text: str) -> str:
