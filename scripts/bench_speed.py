@@ -116,8 +116,9 @@ def main() -> None:
                         help=f"node configurations to alternate, comma-separated (default {','.join(NODE_CONFIGS)})")
     parser.add_argument("--json", type=Path, help="also write the figures to this file")
     args = parser.parse_args()
-    configs = tuple(name for name in NODE_CONFIGS if name in args.configs.split(","))
-    if not configs or set(args.configs.split(",")) - set(NODE_CONFIGS):
+    requested = args.configs.split(",")
+    configs = tuple(name for name in NODE_CONFIGS if name in requested)
+    if not configs or set(requested) - set(NODE_CONFIGS):
         parser.error(f"--configs takes names from {', '.join(NODE_CONFIGS)}")
 
     params = config.load_params(args.params)
@@ -150,13 +151,11 @@ def main() -> None:
 
     baseline_mb = figures["baseline_rss_mb"] = rss_mb("VmRSS")
     models = {}
-    for name, load in loaders.items():
-        if name != "raw" and name not in configs:
-            continue
+    for name in ("raw", *configs):
         before_mb = rss_mb("VmRSS")
         reset_peak_rss()
         loading = time.perf_counter()
-        models[name] = load()
+        models[name] = loaders[name]()
         load_s = time.perf_counter() - loading
         if name == "raw":
             models[name].prefill()
