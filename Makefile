@@ -1,4 +1,4 @@
-.PHONY: setup demo test model model-rover
+.PHONY: setup demo test model model-rover model-gemma
 
 VENV := .venv
 
@@ -26,3 +26,8 @@ model: setup
 ROVER_RECIPE_OUT ?= runs/rover
 model-rover: setup
 	$(VENV)/bin/roslm recipe config/recipe_rover.yaml --out $(ROVER_RECIPE_OUT)
+
+# The compositional recipe on Gemma 3 270M, from its base (issue 13's model choice; not shipped).
+GEMMA_RECIPE_OUT ?= runs/gemma
+model-gemma: setup
+	$(VENV)/bin/roslm recipe config/recipe_gemma.yaml --out $(GEMMA_RECIPE_OUT)

@@ -12,7 +12,6 @@ import urllib.request
 from dataclasses import dataclass
 
 from .contract import MOVE_EPSILON_M, TURN_EPSILON_DEG
-from .executor import strip_code_fences
 from .prompt import chat_messages
 from .rehearsal import rehearse
 
@@ -110,7 +109,7 @@ def gsce_program(endpoint: ChatEndpoint, instruction: str, temperature: float = 
     text = chat(messages, temperature, max_tokens)
     transcript: list[dict] = [{"round": 0, "program": text}]
     for round_number in range(1, rounds + 1):
-        flight = rehearse(strip_code_fences(text))
+        flight = rehearse(text)  # parse_program strips markdown fences
         moves = (f"The program failed: {flight.error}" if flight.error is not None
                  else describe_actions(flight.call_transitions))
         verdict_text = chat([{"role": "system", "content": EVALUATOR_PROMPT},

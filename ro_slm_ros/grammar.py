@@ -12,12 +12,16 @@ from __future__ import annotations
 import ast
 import ctypes
 import os
+import weakref
+
+import numpy as np
 
 from .contract import SkillApi
 from .executor import BINARY_OPERATIONS, BUILTINS, COMPARISONS, MATH_CONSTANTS, MATH_FUNCTIONS
 
 MAX_BLOCK_DEPTH = 4
 INDENT = "    "
+_TOKEN_DATA = np.dtype([("id", np.intc), ("logit", np.single), ("p", np.single)], align=True)  # llama_token_data
 
 
 def _symbol(operator: ast.AST) -> str:
@@ -126,11 +130,12 @@ def program_grammar(api: SkillApi) -> str:
 
 
 class GrammarMatcher:
-    """Whether a text is in a grammar, by llama.cpp's own grammar engine: the text's tokens go one
-    by one through a grammar sampler, which gives a token the grammar forbids logit -inf."""
+    """A grammar in llama.cpp's own grammar engine, on a model's vocabulary: whether a text is in it
+    (``first_refused``), and greedy decoding under it (``greedy_first``). Tokens go one by one
+    through a grammar sampler, which gives a token the grammar forbids logit -inf."""
 
     def __init__(self, llm, grammar: str):
-        """``llm``: a ``llama_cpp.Llama`` (``vocab_only`` is enough)."""
+        """``llm``: a ``llama_cpp.Llama`` (``vocab_only`` is enough to match texts)."""
         import llama_cpp
 
         self._api = llama_cpp
@@ -151,6 +156,19 @@ class GrammarMatcher:
         self._api.llama_sampler_apply(sampler, ctypes.byref(candidates))
         return data[0].logit != float("-inf")
 
+    def _masked(self, sampler, scores: np.ndarray) -> np.ndarray:
+        """``scores`` with -inf on every token the grammar refuses next."""
+        data = (self._api.llama_token_data * len(scores))()
+        view = np.frombuffer(data, dtype=_TOKEN_DATA)
+        view["id"] = np.arange(len(scores))
+        view["logit"] = scores
+        self._api.llama_sampler_apply(sampler, ctypes.byref(self._api.llama_token_data_array(data, len(scores), -1, False)))
+        return view["logit"].copy()
+
+    def greedy_first(self) -> "GreedyFirst":
+        """A logits processor for one greedy generation under the grammar (``GreedyFirst``)."""
+        return GreedyFirst(self)
+
     def first_refused(self, text: str) -> str | None:
         """None if the grammar accepts the whole of ``text`` and then the end of text; else the text up
         to and including the first refused token (``<end>`` for the end)."""
@@ -166,3 +184,35 @@ class GrammarMatcher:
             return None if self._allowed(sampler, self._llm.token_eos()) else done + "<end>"
         finally:
             self._api.llama_sampler_free(sampler)
+
+
+class GreedyFirst:
+    """Greedy decoding under a grammar at almost the unconstrained rate, as llama.cpp's own common
+    sampler does it: the model's best token is checked alone, and only a refused one makes the
+    grammar mask the whole vocabulary. llama-cpp-python's ``grammar=`` masks the whole vocabulary
+    before every token: 0.17 to 0.22 of the merged model's decode rate here, against 0.81 this way
+    (docs/results.md). Both give the same greedy program (``argmax`` of the masked scores is the
+    best token whenever the grammar allows it).
+
+    A ``llama_cpp.LogitsProcessor`` for one generation, without a draft model: at each call the
+    model has evaluated exactly the prompt and the tokens chosen so far, which it accepts into the
+    grammar before choosing.
+    """
+
+    def __init__(self, matcher: GrammarMatcher):
+        self._matcher = matcher
+        self._sampler = matcher._sampler()
+        weakref.finalize(self, matcher._api.llama_sampler_free, self._sampler)
+        self._accepted_up_to: int | None = None  # input_ids before this index are the prompt or accepted
+        self.masked_tokens = 0  # the tokens where the grammar refused the best one
+
+    def __call__(self, input_ids: np.ndarray, scores: np.ndarray) -> np.ndarray:
+        if self._accepted_up_to is None:
+            self._accepted_up_to = len(input_ids)
+        for token in input_ids[self._accepted_up_to:]:
+            self._matcher._api.llama_sampler_accept(self._sampler, int(token))
+        self._accepted_up_to = len(input_ids)
+        if self._matcher._allowed(self._sampler, int(np.argmax(scores))):
+            return scores
+        self.masked_tokens += 1
+        return self._matcher._masked(self._sampler, scores)

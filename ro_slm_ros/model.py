@@ -10,9 +10,9 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from . import config
-from .grammar import program_grammar
+from .grammar import GrammarMatcher, program_grammar
 from .profiles import PROFILES
-from .prompt import chat_messages, program_text
+from .prompt import UNTEMPLATED_CHAT_FORMATS, chat_messages, program_text
 
 
 @dataclass(frozen=True)
@@ -99,6 +99,23 @@ class LlamaCppModel:
                               draft_model=LlamaPromptLookupDecoding(num_pred_tokens=prompt_lookup_tokens)
                               if prompt_lookup_tokens > 0 else None)
         self._llm.verbose = False
+        self._grammar_matcher = GrammarMatcher(self._llm, grammar) if grammar else None
+        if "tokenizer.chat_template" not in self._llm.metadata:
+            self._llm.chat_handler = self._untemplated_chat_handler()
+
+    def _untemplated_chat_handler(self):
+        """The chat format of a base GGUF that carries no template (``prompt.UNTEMPLATED_CHAT_FORMATS``),
+        rather than llama-cpp-python's llama-2 fallback, which the fine-tune never saw."""
+        from llama_cpp.llama_chat_format import Jinja2ChatFormatter
+
+        architecture = self._llm.metadata.get("general.architecture")
+        if architecture not in UNTEMPLATED_CHAT_FORMATS:
+            raise ValueError(f"{self.model_path} carries no chat template and {architecture!r} has none in "
+                             f"prompt.UNTEMPLATED_CHAT_FORMATS")
+        token_text = self._llm._model.token_get_text
+        return Jinja2ChatFormatter(UNTEMPLATED_CHAT_FORMATS[architecture],
+                                   eos_token=token_text(self._llm.token_eos()),
+                                   bos_token=token_text(self._llm.token_bos())).to_chat_handler()
 
     @classmethod
     def from_params(cls, params: dict[str, Any]) -> "LlamaCppModel":
@@ -122,10 +139,17 @@ class LlamaCppModel:
         first_token_at = None
         pieces: list[str] = []
         completion_tokens = 0
+        temperature = self.temperature if temperature is None else temperature
+        constraint = {}
+        if self._grammar is not None:
+            if temperature == 0 and self._llm.draft_model is None:
+                from llama_cpp import LogitsProcessorList
+                constraint["logits_processor"] = LogitsProcessorList([self._grammar_matcher.greedy_first()])
+            else:  # a sampled or drafted token is not the best one alone: mask every token
+                constraint["grammar"] = self._grammar
         stream = self._llm.create_chat_completion(
-            messages=chat_messages(instruction, self.prompt_style),
-            temperature=self.temperature if temperature is None else temperature,
-            max_tokens=self.max_tokens, seed=seed, grammar=self._grammar, stream=True)
+            messages=chat_messages(instruction, self.prompt_style), temperature=temperature,
+            max_tokens=self.max_tokens, seed=seed, stream=True, **constraint)
         for chunk in stream:
             delta = chunk["choices"][0]["delta"].get("content")
             if delta:

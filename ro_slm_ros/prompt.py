@@ -162,3 +162,23 @@ def chat_messages(instruction: str, style: str,
         raise ValueError(f"unknown prompt style {style!r}; choose from {sorted(styles)}")
     return [{"role": "system", "content": styles[style]()},
             {"role": "user", "content": instruction}]
+
+
+# The chat format of a base model whose GGUF carries no chat template (a pretrained, not
+# instruction-tuned, release), by ``general.architecture``: the format its instruction-tuned sibling
+# uses, so that a fine-tune learns the turns that family expects. Training (``training.common``) and
+# llama.cpp (``model.LlamaCppModel``) render the chat from this same text. Gemma has no system role:
+# the system prompt opens the first user turn.
+UNTEMPLATED_CHAT_FORMATS = {
+    "gemma3": (
+        "{{ bos_token }}"
+        "{% if messages[0]['role'] == 'system' %}"
+        "{% set system = messages[0]['content'] ~ '\\n\\n' %}{% set turns = messages[1:] %}"
+        "{% else %}{% set system = '' %}{% set turns = messages %}{% endif %}"
+        "{% for message in turns %}"
+        "{{ '<start_of_turn>' ~ ('model' if message['role'] == 'assistant' else 'user') ~ '\\n'"
+        " ~ (system if loop.first else '') ~ message['content'] ~ '<end_of_turn>\\n' }}"
+        "{% endfor %}"
+        "{% if add_generation_prompt %}{{ '<start_of_turn>model\\n' }}{% endif %}"
+    ),
+}

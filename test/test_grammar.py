@@ -112,3 +112,24 @@ def test_decoding_follows_the_grammar_it_is_given():
     under_rover = LlamaCppModel(SHIPPED.path, SHIPPED.lora_path, SHIPPED.prompt_style, n_threads=1, max_tokens=48,
                                 grammar=program_grammar(rover_contract.API))
     assert "aw." not in under_rover.generate(instruction).text
+
+
+def test_checking_the_best_token_first_writes_what_masking_every_token_writes():
+    """``GreedyFirst`` masks the vocabulary only where the grammar refuses the model's best token,
+    and gives the program that llama-cpp-python's grammar sampler (masking before every token) gives."""
+    from llama_cpp import LlamaGrammar, LogitsProcessorList
+
+    from ro_slm_ros.prompt import chat_messages
+
+    llm = llama_cpp.Llama(model_path=str(SHIPPED.path), lora_path=str(SHIPPED.lora_path), n_threads=1, verbose=False)
+    rover = program_grammar(rover_contract.API)
+    messages = chat_messages("Take off and fly 5 metres north.", SHIPPED.prompt_style)
+    everywhere = llm.create_chat_completion(messages, temperature=0, max_tokens=48,
+                                            grammar=LlamaGrammar.from_string(rover, verbose=False))
+    processor = GrammarMatcher(llm, rover).greedy_first()
+    llm.reset()  # evaluate the prompt afresh, as the first call did: reusing its cache changes the logits' last bits
+    best_first = llm.create_chat_completion(messages, temperature=0, max_tokens=48,
+                                            logits_processor=LogitsProcessorList([processor]))
+    text = best_first["choices"][0]["message"]["content"]
+    assert text == everywhere["choices"][0]["message"]["content"]
+    assert processor.masked_tokens > 0 and "aw." not in text

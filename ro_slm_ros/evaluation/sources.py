@@ -45,7 +45,8 @@ class GgufSource:
     def describe(self) -> dict:
         return {"kind": "gguf", "model": self.model.model_path.name,
                 "lora": self.model.lora_path.name if self.model.lora_path else None,
-                "prompt_style": self.model.prompt_style, "temperature": self.model.temperature}
+                "prompt_style": self.model.prompt_style, "temperature": self.model.temperature,
+                "grammar": bool(self.model.grammar)}
 
 
 class SelfCorrectingSource:
