@@ -12,7 +12,7 @@ from typing import Any, Protocol
 from . import config
 from .grammar import GrammarMatcher, program_grammar
 from .profiles import PROFILES
-from .prompt import UNTEMPLATED_CHAT_FORMATS, chat_messages, program_text
+from .prompt import chat_messages, program_text, untemplated_chat_format
 
 
 @dataclass(frozen=True)
@@ -108,12 +108,9 @@ class LlamaCppModel:
         rather than llama-cpp-python's llama-2 fallback, which the fine-tune never saw."""
         from llama_cpp.llama_chat_format import Jinja2ChatFormatter
 
-        architecture = self._llm.metadata.get("general.architecture")
-        if architecture not in UNTEMPLATED_CHAT_FORMATS:
-            raise ValueError(f"{self.model_path} carries no chat template and {architecture!r} has none in "
-                             f"prompt.UNTEMPLATED_CHAT_FORMATS")
+        template = untemplated_chat_format(self._llm.metadata.get("general.architecture"), self.model_path)
         token_text = self._llm._model.token_get_text
-        return Jinja2ChatFormatter(UNTEMPLATED_CHAT_FORMATS[architecture],
+        return Jinja2ChatFormatter(template,
                                    eos_token=token_text(self._llm.token_eos()),
                                    bos_token=token_text(self._llm.token_bos())).to_chat_handler()
 

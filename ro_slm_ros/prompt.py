@@ -182,3 +182,11 @@ UNTEMPLATED_CHAT_FORMATS = {
         "{% if add_generation_prompt %}{{ '<start_of_turn>model\\n' }}{% endif %}"
     ),
 }
+
+
+def untemplated_chat_format(architecture: str, model: object) -> str:
+    """``UNTEMPLATED_CHAT_FORMATS[architecture]``, or a clear error naming ``model``."""
+    if architecture not in UNTEMPLATED_CHAT_FORMATS:
+        raise ValueError(f"{model} carries no chat template and {architecture!r} has none in "
+                         f"prompt.UNTEMPLATED_CHAT_FORMATS")
+    return UNTEMPLATED_CHAT_FORMATS[architecture]

@@ -20,7 +20,7 @@ from typing import Any, TypeVar
 import yaml
 
 from .. import config as params_config
-from ..prompt import UNTEMPLATED_CHAT_FORMATS, chat_messages
+from ..prompt import chat_messages, untemplated_chat_format
 
 T = TypeVar("T")
 IGNORE = -100
@@ -132,7 +132,9 @@ def gguf_to_hf(gguf: Path, out: Path) -> Path:
         return out
     tokenizer = AutoTokenizer.from_pretrained(gguf.parent, gguf_file=gguf.name)
     if not tokenizer.chat_template:
-        tokenizer.chat_template = untemplated_chat_format(gguf)
+        from gguf import GGUFReader
+        architecture = GGUFReader(gguf).get_field("general.architecture").contents()
+        tokenizer.chat_template = untemplated_chat_format(architecture, gguf)
     loaded = AutoModelForCausalLM.from_pretrained(gguf.parent, gguf_file=gguf.name, dtype=torch.float32)
     model_config = loaded.config
     if hasattr(model_config, "quantization_config"):
@@ -149,17 +151,6 @@ def gguf_to_hf(gguf: Path, out: Path) -> Path:
     except OSError:  # another process got there first
         shutil.rmtree(partial, ignore_errors=True)
     return out
-
-
-def untemplated_chat_format(gguf: Path) -> str:
-    """The chat template for a GGUF that carries none (``prompt.UNTEMPLATED_CHAT_FORMATS``)."""
-    from gguf import GGUFReader
-
-    architecture = GGUFReader(gguf).get_field("general.architecture").contents()
-    if architecture not in UNTEMPLATED_CHAT_FORMATS:
-        raise ValueError(f"{gguf} carries no chat template and {architecture!r} has none in "
-                         f"prompt.UNTEMPLATED_CHAT_FORMATS")
-    return UNTEMPLATED_CHAT_FORMATS[architecture]
 
 
 def hf_base_dir(base: str) -> Path:
