@@ -4,7 +4,7 @@
 # zig-zags, repetitions, detours, returns), worded from independent parts (ro_slm_ros/synthesis/rover.py).
 # Decontaminated against the rover suites as well as the drone's held-out sets.
 profile: rover
-plans: 900
+plans: 1500
 wordings_per_plan: 2
 scenarios_per_plan: 1
 rover:

@@ -96,8 +96,10 @@ class Return:
 @dataclass(frozen=True)
 class Retrace:
     """The last ``moves`` body moves undone, newest first (the sampler puts it only after body
-    moves with no turn between them); ``moves`` 1 is "come straight back" or "undo"."""
+    moves with no turn between them); ``moves`` 1 is "come straight back" or "undo". ``to_start``:
+    they are all the moves so far, so the retrace ends where the rover started."""
     moves: int
+    to_start: bool = False
 
 
 @dataclass(frozen=True)
@@ -414,7 +416,8 @@ class RoverSampler:
                 break
             trailing += 1
         if trailing and self.rng.random() < 0.7:
-            return Retrace(self.rng.randint(1, min(trailing, 3)) if self.rng.random() < 0.5 else trailing)
+            moves = self.rng.randint(1, min(trailing, 3)) if self.rng.random() < 0.5 else trailing
+            return Retrace(moves, to_start=moves == len(steps))
         if steps and isinstance(steps[-1], Drive):
             return FaceBack()
         return None
@@ -546,7 +549,7 @@ SENSE_WORDS = {1: (("turning left at each corner", "left"), ("counter-clockwise"
                     ("clockwise, turning right at the corners", "clock"))}
 HEADING_BACK = (("turn back to your original heading", "o1"), ("face the way you started", "o2"),
                 ("rotate back to the heading you began with", "o3"), ("point the way you were facing at the start", "o4"))
-RETRACE = {1: (("come straight back", "k1"), ("undo that move", "k2"), ("then reverse that last move", "k3"),
+RETRACE = {1: (("come straight back", "k1"), ("undo that move", "k2"), ("reverse that last move", "k3"),
                ("go back the way you came", "k4")),
            2: (("retrace your last two moves", "k5"), ("undo the last two moves, newest first", "k6")),
            3: (("retrace your last three moves", "k7"), ("undo the last three moves in reverse order", "k8"))}
@@ -656,8 +659,12 @@ class RoverWording:
             text, form = rng.choice(RETURNS)
             return text + (rng.choice(RETURN_HEADING) if step.heading else ""), form + ("h" if step.heading else "")
         if isinstance(step, Retrace):
-            choices = RETRACE.get(step.moves, ()) + (RETRACE_ALL if rng.random() < 0.3 else ())
-            return rng.choice(choices or RETRACE_ALL)
+            # "retrace your path back to the start" is said only of a retrace that gets there
+            choices = RETRACE.get(step.moves) or ((f"retrace your last {NUMBER_WORDS[step.moves]} moves", "k12"),
+                                                  (f"undo the last {step.moves} moves, newest first", "k13"))
+            if step.to_start and (step.moves > 3 or rng.random() < 0.3):
+                choices += RETRACE_ALL
+            return rng.choice(choices)
         if isinstance(step, FaceBack):
             return rng.choice(FACE_BACK)
         if isinstance(step, Repeat):
@@ -679,9 +686,10 @@ class RoverWording:
         side = self.number(shape.sides[0])
         if shape.kind == "rectangle":
             a, b = self.number(shape.sides[0]), self.number(shape.sides[1])
+            first, then = ("long", "short") if shape.sides[0] > shape.sides[1] else ("short", "long")
             name, form = rng.choice(((f"a {a} by {b} rectangle", "re1"),
                                      (f"a rectangle {a} long and {b} wide", "re2"),
-                                     (f"a rectangle with {a} long sides first and {b} short sides", "re3")))
+                                     (f"a rectangle with {a} {first} sides first and {b} {then} sides", "re3")))
         else:
             name, form = rng.choice(((f"a {shape.kind} with {side} sides", "po1"), (f"a {side} {shape.kind}", "po2"),
                                      (f"a {shape.kind}, {side} per side", "po3")))
@@ -782,6 +790,8 @@ class RoverWording:
             orders += ["but-first", "before-that", "after-you"]
         if len(texts) >= 3:
             orders += ["steps", "last-move", "numbered"]
+        if any(isinstance(s, Repeat) and len(s.steps) > 1 for s in steps):
+            orders = ["sentences", "steps"]  # a repeated group ends where its sentence ends
         order = rng.choice(orders)
         if order == "then":
             text = capitalise(", then ".join(texts)) + "."
