@@ -1,13 +1,15 @@
 """A GGUF base with a llama.cpp LoRA adapter merged into it, built with numpy and gguf-py (no torch),
 cached, so that the node runs one model with no adapter applied at run time.
 
-Each adapted weight becomes ``dequantize(W) + alpha / rank * B @ A``, quantised to Q8_0; every other
-tensor and every metadata key is copied unchanged (``general.file_type`` says Q8_0). Q4_1 would erase
-the fine-tune: the adapter's change is smaller than its quantisation step. The merged file lives under
-``<cache>/merged/``, named by a hash of the base's and the adapter's bytes, and is written to a
-temporary file and renamed, so that an interrupted build leaves no file that looks finished.
+Each adapted weight becomes ``dequantize(W) + alpha / rank * B @ A``, quantised to Q8_0 (the node's
+type); every other tensor and every metadata key is copied unchanged (``general.file_type`` names the
+type). Q4_1 would erase the fine-tune: the adapter's change is smaller than its quantisation step.
+The smaller types in ``MERGE_TYPES`` decode faster and keep less of it (docs/results.md, "Speed and
+memory"); they are for measuring. The merged file lives under ``<cache>/merged/``, named by its type
+and a hash of the base's and the adapter's bytes, and is written to a temporary file and renamed, so
+that an interrupted build leaves no file that looks finished.
 
-    python -m ro_slm_ros.merge [--base GGUF --lora GGUF]   # every pair models/default.yaml ships by default
+    python -m ro_slm_ros.merge [--base GGUF --lora GGUF] [--type q8_0]   # default: every pair models/default.yaml ships
 """
 from __future__ import annotations
 
@@ -25,7 +27,8 @@ from . import config
 
 # Part of the cache key: a change to how the merge is computed must not reuse older files.
 MERGE_FORMAT = 1
-QUANT = "q8_0"
+QUANT = "q8_0"  # the node's
+MERGE_TYPES = ("q8_0", "q5_1", "q5_0", "q4_0")  # those gguf-py can quantise that fit SmolLM2's 576-wide rows
 LORA_SUFFIXES = (".lora_a", ".lora_b")
 
 
@@ -39,27 +42,27 @@ class LoraPair:
     b: np.ndarray  # (out, rank), float32
 
 
-def merged_path(base: Path, adapter: Path, cache: Path | None = None) -> Path:
-    """Where the merge of ``adapter`` into ``base`` is cached (the file may not exist yet)."""
-    digest = hashlib.sha256(f"merge {MERGE_FORMAT} {QUANT}\n".encode())
+def merged_path(base: Path, adapter: Path, cache: Path | None = None, quant: str = QUANT) -> Path:
+    """Where the merge of ``adapter`` into ``base`` as ``quant`` is cached (the file may not exist yet)."""
+    digest = hashlib.sha256(f"merge {MERGE_FORMAT} {quant}\n".encode())
     for path in (base, adapter):
         with open(path, "rb") as source:
             while chunk := source.read(1 << 20):
                 digest.update(chunk)
             digest.update(b"\0end of file\0")
     stem = Path(adapter).name.removesuffix(".gguf").removesuffix(".lora")
-    return (cache or config.CACHE) / "merged" / f"{stem}-{QUANT}-{digest.hexdigest()[:16]}.gguf"
+    return (cache or config.CACHE) / "merged" / f"{stem}-{quant}-{digest.hexdigest()[:16]}.gguf"
 
 
 def ensure_merged(base: Path, adapter: Path, cache: Path | None = None,
-                  log: Callable[[str], object] | None = None) -> Path:
-    """The cached merge of ``adapter`` into ``base``, built first when the cache lacks it.
+                  log: Callable[[str], object] | None = None, quant: str = QUANT) -> Path:
+    """The cached merge of ``adapter`` into ``base`` as ``quant``, built first when the cache lacks it.
     ``log(message)`` hears about a build."""
-    target = merged_path(base, adapter, cache)
+    target = merged_path(base, adapter, cache, quant)
     if not target.is_file():
         if log:
-            log(f"merging {Path(adapter).name} into {Path(base).name} ({QUANT}) -> {target}")
-        merge(base, adapter, target)
+            log(f"merging {Path(adapter).name} into {Path(base).name} ({quant}) -> {target}")
+        merge(base, adapter, target, quant)
     return target
 
 
@@ -108,14 +111,17 @@ def lora_pairs(adapter: Path, reader, base_reader) -> tuple[dict[str, LoraPair],
     return pairs, float(reader.fields["adapter.lora.alpha"].contents()) / ranks.pop()
 
 
-def merge(base: Path, adapter: Path, out: Path) -> Path:
-    """Write the merge of ``adapter`` into ``base`` at ``out`` (atomically)."""
+def merge(base: Path, adapter: Path, out: Path, quant: str = QUANT) -> Path:
+    """Write the merge of ``adapter`` into ``base`` at ``out`` as ``quant`` (one of ``MERGE_TYPES``), atomically."""
     import gguf
 
+    if quant not in MERGE_TYPES:
+        raise ValueError(f"merge type {quant!r}: use one of {', '.join(MERGE_TYPES)}")
     adapter_reader = open_adapter(adapter)  # first: reading the base takes seconds
     reader = gguf.GGUFReader(str(base))
     pairs, scale = lora_pairs(adapter, adapter_reader, reader)
-    quant = gguf.GGMLQuantizationType.Q8_0
+    file_type = gguf.LlamaFileType[f"MOSTLY_{quant.upper()}"]
+    quant = gguf.GGMLQuantizationType[quant.upper()]
     out.parent.mkdir(parents=True, exist_ok=True)
     descriptor, temporary = tempfile.mkstemp(dir=out.parent, prefix=out.name + ".", suffix=".part")
     os.close(descriptor)
@@ -126,7 +132,7 @@ def merge(base: Path, adapter: Path, out: Path) -> Path:
             if field.name.startswith("GGUF.") or field.name == "general.architecture":
                 continue
             if field.name == "general.file_type":
-                writer.add_file_type(gguf.LlamaFileType.MOSTLY_Q8_0)
+                writer.add_file_type(file_type)
             elif field.name == "general.alignment":  # the writer pads the tensor data to it
                 writer.add_custom_alignment(int(field.contents()))
             else:
@@ -134,7 +140,7 @@ def merge(base: Path, adapter: Path, out: Path) -> Path:
                 writer.add_key_value(field.name, field.contents(), field.types[0],
                                      sub_type=field.types[-1] if array else None)
         if "general.file_type" not in reader.fields:
-            writer.add_file_type(gguf.LlamaFileType.MOSTLY_Q8_0)
+            writer.add_file_type(file_type)
         for tensor in reader.tensors:
             if tensor.name in pairs:
                 shape = _numpy_shape(tensor)
@@ -183,6 +189,8 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--base", help="base GGUF (path or pip:<package>/<file>; default: models/default.yaml's)")
     parser.add_argument("--lora", help="GGUF LoRA adapter (default: models/default.yaml's)")
+    parser.add_argument("--type", choices=MERGE_TYPES, default=QUANT,
+                        help=f"quantisation of the adapted weights (default {QUANT}, the one the node loads)")
     args = parser.parse_args(argv)
     if args.base or args.lora:
         shipped = config.model_choice(config.DEFAULTS)
@@ -195,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("no adapter: models/default.yaml names none and --lora is not given")
     for base, adapter in pairs:
         try:
-            path = ensure_merged(base, adapter, log=print)
+            path = ensure_merged(base, adapter, log=print, quant=args.type)
         except (AdapterError, FileNotFoundError) as err:
             print(f"error: {err}")
             return 1

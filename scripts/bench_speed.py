@@ -1,18 +1,21 @@
 """Speed of the node's model against what llama.cpp does on this CPU, in one process and one run.
 
-    .venv/bin/python scripts/bench_speed.py [--n 12] [--threads 2] [--json speed.json]
+    .venv/bin/python scripts/bench_speed.py [--n 12] [--threads 2] [--merge-type q8_0] [--json speed.json]
 
 Configurations: ``raw`` (the base GGUF with no adapter, teacher-forced one token at a time through
-fixed program text, so that it measures llama.cpp's decode alone), ``merged`` (the node's default:
-the adapter merged into the base), ``adapter`` (base + adapter at run time,
+fixed program text, so that it measures llama.cpp's decode alone), ``raw-merged`` (the same on the
+merged GGUF that ``merged`` runs: what its weight type costs llama.cpp, apart from anything the node
+does), ``merged`` (the node's default: the adapter merged into the base, as Q8_0 or
+``--merge-type``), ``adapter`` (base + adapter at run time,
 ``model.merge_adapter: false``), ``lookup`` (the merged model drafting ``--lookup-tokens`` tokens
 by prompt lookup, ``model.prompt_lookup_tokens``) and ``grammar`` (the merged model decoding under
 the program grammar, ``model.grammar``). Each configuration is loaded in turn, for its load time (for
 ``merged``, hashing the base and the adapter to find the cached merge included) and its peak RSS
 (the process's RSS before any model, plus the rise of its peak while this one loads and writes one
 untimed program; that program also puts the system prompt in the KV cache, as in a running node).
-Then each of the first N basic and advanced tasks runs on every configuration but ``raw``, in
-an order that rotates from task to task, with one raw decode before it, so that a busy machine slows all of them alike.
+Then each of the first N basic and advanced tasks runs on every configuration but the raw rows, in
+an order that rotates from task to task, with one decode of each raw row before it, so that a busy machine slows all
+of them alike.
 A task's time is the node's time to a verified program: ``correction.choose`` with the node's
 settings (generation, pre-flight, the consistency check and any extra candidates).
 """
@@ -30,7 +33,7 @@ from pathlib import Path
 from ro_slm_ros import config
 from ro_slm_ros.correction import choose
 from ro_slm_ros.evaluation.suites import load_suite
-from ro_slm_ros.merge import ensure_merged
+from ro_slm_ros.merge import MERGE_TYPES, QUANT, ensure_merged
 from ro_slm_ros.mission import MissionRunner
 from ro_slm_ros.model import LlamaCppModel
 from ro_slm_ros.prompt import chat_messages
@@ -38,6 +41,7 @@ from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
 SUITES = ("basic", "advanced")
 NODE_CONFIGS = ("merged", "adapter", "lookup", "grammar")
+RAW_ROWS = ("raw", "raw-merged")
 RAW_TOKENS = 128  # about one program of the shipped model
 WARM_UP = "Climb 2 m, then turn right 90 degrees."  # in no suite
 
@@ -114,6 +118,8 @@ def main() -> None:
                         help="prompt-lookup draft length of the lookup configuration (default 10)")
     parser.add_argument("--configs", default=",".join(NODE_CONFIGS),
                         help=f"node configurations to alternate, comma-separated (default {','.join(NODE_CONFIGS)})")
+    parser.add_argument("--merge-type", choices=MERGE_TYPES, default=QUANT,
+                        help=f"the merged rows' weight type (default {QUANT}, the node's)")
     parser.add_argument("--json", type=Path, help="also write the figures to this file")
     args = parser.parse_args()
     requested = args.configs.split(",")
@@ -129,35 +135,39 @@ def main() -> None:
         parser.error("the configured model has no adapter to merge or apply")
     started = time.perf_counter()
     built = []
-    ensure_merged(choice.path, choice.lora_path, log=built.append)
+    merged_file = ensure_merged(choice.path, choice.lora_path, log=built.append, quant=args.merge_type)
     build_s = time.perf_counter() - started if built else None
     tasks = {suite: load_suite(suite)[1][:args.n] for suite in SUITES}
     programs = "\n".join(task.reference for suite in SUITES for task in tasks[suite] if task.reference)
+    merged_params = dict(params, **{"model.path": str(merged_file), "model.lora_path": "",
+                                    "model.prompt_style": choice.prompt_style, "model.merge_adapter": False})
     raw_prompt = " ".join(message["content"] for message in chat_messages(WARM_UP, choice.prompt_style))
 
     loaders = {
         "raw": lambda: RawDecoder(choice.path, raw_prompt, programs, params["model.n_threads"], params["model.n_ctx"]),
-        "merged": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": True})),
+        "raw-merged": lambda: RawDecoder(merged_file, raw_prompt, programs, params["model.n_threads"],
+                                         params["model.n_ctx"]),
+        "merged": lambda: LlamaCppModel.from_params(merged_params),
         "adapter": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": False})),
-        "lookup": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": True,
-                                                                    "model.prompt_lookup_tokens": args.lookup_tokens})),
-        "grammar": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": True, "model.grammar": True})),
+        "lookup": lambda: LlamaCppModel.from_params(dict(merged_params,
+                                                         **{"model.prompt_lookup_tokens": args.lookup_tokens})),
+        "grammar": lambda: LlamaCppModel.from_params(dict(merged_params, **{"model.grammar": True})),
     }
     runner = MissionRunner(SimulatedVehicle(BENCHMARK_START), config.safety_limits(params),
                            config.execution_limits(params))
     figures: dict = {"machine": {"cpu": _cpu_name(), "cores": os.cpu_count(), "system": platform.platform()},
-                     "threads": params["model.n_threads"], "n": args.n, "merge_build_s": build_s,
+                     "threads": params["model.n_threads"], "n": args.n, "merge_type": args.merge_type, "merge_build_s": build_s,
                      "base": str(choice.path), "adapter": str(choice.lora_path), "configs": {}}
 
     baseline_mb = figures["baseline_rss_mb"] = rss_mb("VmRSS")
     models = {}
-    for name in ("raw", *configs):
+    for name in (*RAW_ROWS, *configs):
         before_mb = rss_mb("VmRSS")
         reset_peak_rss()
         loading = time.perf_counter()
         models[name] = loaders[name]()
         load_s = time.perf_counter() - loading
-        if name == "raw":
+        if name in RAW_ROWS:
             models[name].prefill()
             models[name].decode_rate()
         else:
@@ -165,17 +175,20 @@ def main() -> None:
         figures["configs"][name] = {"file": str(models[name].model_path), "load_s": load_s,
                                     "peak_rss_mb": baseline_mb + rss_mb("VmHWM") - before_mb}
 
-    raw_rates: list[float] = []
+    raw_rates: dict[str, list[float]] = {name: [] for name in RAW_ROWS}
     rows: dict[str, dict[str, list[dict]]] = {name: {suite: [] for suite in SUITES} for name in configs}
     for suite in SUITES:
         for number, task in enumerate(tasks[suite]):
-            raw_rates.append(models["raw"].decode_rate())
+            for name in RAW_ROWS[number % 2:] + RAW_ROWS[:number % 2]:
+                raw_rates[name].append(models[name].decode_rate())
             shift = number % len(configs)
             for name in configs[shift:] + configs[:shift]:
                 rows[name][suite].append(node_task(models[name], runner, params, task.instruction))
 
-    raw_rate = statistics.median(raw_rates)
-    figures["configs"]["raw"]["decode_tokens_per_s"] = raw_rate
+    raw_rate = statistics.median(raw_rates["raw"])
+    for name in RAW_ROWS:
+        figures["configs"][name]["decode_tokens_per_s"] = statistics.median(raw_rates[name])
+        figures["configs"][name]["decode_ratio_to_raw"] = figures["configs"][name]["decode_tokens_per_s"] / raw_rate
     for name in configs:
         entry = figures["configs"][name]
         entry["suites"] = {suite: summarise(rows[name][suite]) for suite in SUITES}
@@ -184,14 +197,14 @@ def main() -> None:
     figures["process_peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
     print(f"{figures['machine']['cpu']}, {figures['machine']['cores']} cores, {figures['threads']} threads, "
-          f"first {args.n} tasks of {' and '.join(SUITES)}, alternated in one run")
+          f"first {args.n} tasks of {' and '.join(SUITES)}, alternated in one run; merged as {args.merge_type}")
     if build_s is not None:
         print(f"merged model built first, in {build_s:.1f} s")
-    print(f"{'config':8s} {'load s':>7s} {'peak MB':>8s} {'decode t/s':>10s} {'/ raw':>6s}   "
+    print(f"{'config':10s} {'load s':>7s} {'peak MB':>8s} {'decode t/s':>10s} {'/ raw':>6s}   "
           + "   ".join(f"{suite + ' median s':>15s} {'p90 s':>6s} {'verified':>8s} {'tokens':>6s}" for suite in SUITES))
     for name, entry in figures["configs"].items():
-        line = (f"{name:8s} {entry['load_s']:7.2f} {entry['peak_rss_mb']:8.0f} {entry['decode_tokens_per_s']:10.1f} "
-                f"{entry.get('decode_ratio_to_raw', 1.0):6.2f}")
+        line = (f"{name:10s} {entry['load_s']:7.2f} {entry['peak_rss_mb']:8.0f} {entry['decode_tokens_per_s']:10.1f} "
+                f"{entry['decode_ratio_to_raw']:6.2f}")
         for suite, summary in entry.get("suites", {}).items():
             line += (f"   {summary['median_s']:15.2f} {summary['p90_s']:6.2f} "
                      f"{summary['verified']:>3d}/{summary['n']:<4d} {summary['median_completion_tokens']:6.0f}")

@@ -39,21 +39,26 @@ def test_the_merge_is_reused_from_the_cache(merged, cache, monkeypatch):
     assert merged.parent == cache / "merged" and list(merged.parent.iterdir()) == [merged]
 
 
-def test_the_merge_changes_only_the_adapted_tensors_and_the_file_type(merged):
-    base, out = gguf.GGUFReader(str(SHIPPED.path)), gguf.GGUFReader(str(merged))
+@pytest.mark.parametrize("quant", ["q8_0", "q5_0"])
+def test_the_merge_changes_only_the_adapted_tensors_and_the_file_type(quant, merged, tmp_path):
+    path = merged if quant == merge.QUANT else merge.ensure_merged(SHIPPED.path, SHIPPED.lora_path, tmp_path,
+                                                                   quant=quant)
+    assert quant in path.name
+    base, out = gguf.GGUFReader(str(SHIPPED.path)), gguf.GGUFReader(str(path))
     adapted = {t.name.rsplit(".", 1)[0] for t in gguf.GGUFReader(str(SHIPPED.lora_path)).tensors}
     assert [t.name for t in out.tensors] == [t.name for t in base.tensors]
     for before, after in zip(base.tensors, out.tensors):
         assert after.shape.tolist() == before.shape.tolist()
         if before.name in adapted:
-            assert after.tensor_type == gguf.GGMLQuantizationType.Q8_0
+            assert after.tensor_type == gguf.GGMLQuantizationType[quant.upper()]
         else:
             assert after.tensor_type == before.tensor_type and np.array_equal(after.data, before.data)
     assert list(out.fields) == list(base.fields)
     for name, field in base.fields.items():
         if name != "general.file_type":
             assert out.fields[name].contents() == field.contents(), name
-    assert out.fields["general.file_type"].contents() == gguf.LlamaFileType.MOSTLY_Q8_0
+    assert out.fields["general.file_type"].contents() == gguf.LlamaFileType[f"MOSTLY_{quant.upper()}"]
+    assert LlamaCppModel(path, None, SHIPPED.prompt_style, n_threads=1).generate("Climb 2 m.").completion_tokens > 0
 
 
 def test_the_merged_model_writes_the_programs_of_base_plus_adapter(merged):
@@ -103,6 +108,8 @@ def test_a_bad_adapter_is_refused_with_the_reason(tmp_path):
         merge.merge(SHIPPED.path, text, tmp_path / "out.gguf")
     with pytest.raises(merge.AdapterError, match="not a llama.cpp LoRA adapter"):
         merge.merge(SHIPPED.path, SHIPPED.path, tmp_path / "out.gguf")
+    with pytest.raises(ValueError, match="merge type 'q4_1'"):  # it would erase the fine-tune
+        merge.merge(SHIPPED.path, SHIPPED.lora_path, tmp_path / "out.gguf", "q4_1")
     assert list(tmp_path.iterdir()) == [text]
 
     base = gguf.GGUFReader(str(SHIPPED.path))
