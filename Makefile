@@ -15,14 +15,14 @@ test: setup
 	$(VENV)/bin/python -m pytest -q test
 
 # The shipped adapter from this commit's code: synthesis, one SFT stage continuing the adapter in
-# config/start_adapter/, and export (docs/recipe.md).
+# config/start_adapter/ (ro-slm-smollm2-135m-sft8-9-mean.lora.gguf), and export (docs/recipe.md).
 # Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
 RECIPE_OUT ?= runs/compositional
 model: setup
 	$(VENV)/bin/roslm recipe config/recipe_compositional.yaml --out $(RECIPE_OUT)
 
 # The shipped rover adapter (robot.profile rover): rover synthesis and one SFT stage continuing the
-# shipped drone adapter, then export (docs/profiles.md).
+# previous rover adapter in config/start_adapter/, then export (docs/profiles.md).
 ROVER_RECIPE_OUT ?= runs/rover
 model-rover: setup
 	$(VENV)/bin/roslm recipe config/recipe_rover.yaml --out $(ROVER_RECIPE_OUT)

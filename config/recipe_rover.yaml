@@ -1,7 +1,7 @@
 # roslm recipe config/recipe_rover.yaml --out runs/rover   (make model-rover)
 #
 # The shipped rover adapter: one SFT stage on rover pairs (config/synth_rover.yaml), continuing the
-# first shipped rover adapter (config/start_adapter/ro-slm-smollm2-135m-rover-v2.lora.gguf: 1,200
+# previous shipped rover adapter, v2 (config/start_adapter/ro-slm-smollm2-135m-rover-v2.lora.gguf: 1,200
 # pairs on the drone adapter, whose data had the wording defects the synthesiser no longer has;
 # its training summary is beside it), imported into PEFT.
 # Rover programs are short (a few gv calls), so a step of 8 pairs is quicker than the drone's.

@@ -3,9 +3,9 @@ cached, so that the node runs one model with no adapter applied at run time.
 
 Each adapted weight becomes ``dequantize(W) + alpha / rank * B @ A``, quantised to Q8_0 (the node's
 type); every other tensor and every metadata key is copied unchanged (``general.file_type`` names the
-type). Q4_1 would erase the fine-tune: the adapter's change is smaller than its quantisation step.
-The smaller types in ``MERGE_TYPES`` decode faster and keep less of it (docs/results.md, "Speed and
-memory"); they are for measuring. The merged file lives under ``<cache>/merged/``, named by its type
+type). A 4-bit type would erase the fine-tune: the adapter's change is smaller than its quantisation
+step. The 5-bit types in ``MERGE_TYPES`` are smaller files that keep less of it, for measuring
+(docs/results.md, "The merged weights' type"). The merged file lives under ``<cache>/merged/``, named by its type
 and a hash of the base's and the adapter's bytes, and is written to a temporary file and renamed, so
 that an interrupted build leaves no file that looks finished.
 
@@ -28,7 +28,7 @@ from . import config
 # Part of the cache key: a change to how the merge is computed must not reuse older files.
 MERGE_FORMAT = 1
 QUANT = "q8_0"  # the node's
-MERGE_TYPES = ("q8_0", "q5_1", "q5_0", "q4_0")  # those gguf-py can quantise that fit SmolLM2's 576-wide rows
+MERGE_TYPES = ("q8_0", "q5_1", "q5_0")  # 32-wide blocks, which SmolLM2's 576-wide rows take; K-quants do not
 LORA_SUFFIXES = (".lora_a", ".lora_b")
 
 
@@ -44,6 +44,8 @@ class LoraPair:
 
 def merged_path(base: Path, adapter: Path, cache: Path | None = None, quant: str = QUANT) -> Path:
     """Where the merge of ``adapter`` into ``base`` as ``quant`` is cached (the file may not exist yet)."""
+    if quant not in MERGE_TYPES:  # before hashing, which takes seconds
+        raise ValueError(f"merge type {quant!r}: use one of {', '.join(MERGE_TYPES)}")
     digest = hashlib.sha256(f"merge {MERGE_FORMAT} {quant}\n".encode())
     for path in (base, adapter):
         with open(path, "rb") as source:

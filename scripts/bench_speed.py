@@ -4,20 +4,20 @@
 
 Configurations: ``raw`` (the base GGUF with no adapter, teacher-forced one token at a time through
 fixed program text, so that it measures llama.cpp's decode alone), ``raw-merged`` (the same on the
-merged GGUF that ``merged`` runs: what its weight type costs llama.cpp, apart from anything the node
-does), ``merged`` (the node's default: the adapter merged into the base, as Q8_0 or
-``--merge-type``), ``adapter`` (base + adapter at run time,
-``model.merge_adapter: false``), ``lookup`` (the merged model drafting ``--lookup-tokens`` tokens
-by prompt lookup, ``model.prompt_lookup_tokens``) and ``grammar`` (the merged model decoding under
-the program grammar, ``model.grammar``). Each configuration is loaded in turn, for its load time (for
-``merged``, hashing the base and the adapter to find the cached merge included) and its peak RSS
+merged GGUF that ``merged`` runs, in every run: what its weight type costs llama.cpp, apart from
+anything the node does), ``merged`` (the node's default: the adapter merged into the base, as Q8_0
+or ``--merge-type``), ``adapter`` (base + adapter at run time, ``model.merge_adapter: false``),
+``lookup`` (the merged model drafting ``--lookup-tokens`` tokens by prompt lookup,
+``model.prompt_lookup_tokens``) and ``grammar`` (the merged model decoding under the program
+grammar, ``model.grammar``). Each configuration is loaded in turn, for its load time (for the
+merged ones, hashing the base and the adapter to find the cached merge included) and its peak RSS
 (the process's RSS before any model, plus the rise of its peak while this one loads and writes one
 untimed program; that program also puts the system prompt in the KV cache, as in a running node).
 Then each of the first N basic and advanced tasks runs on every configuration but the raw rows, in
-an order that rotates from task to task, with one decode of each raw row before it, so that a busy machine slows all
-of them alike.
-A task's time is the node's time to a verified program: ``correction.choose`` with the node's
-settings (generation, pre-flight, the consistency check and any extra candidates).
+an order that rotates from task to task, with one decode of each raw row before it, so that a busy
+machine slows all of them alike. A task's time is the node's time to a verified program:
+``correction.choose`` with the node's settings (generation, pre-flight, the consistency check and
+any extra candidates).
 """
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ WARM_UP = "Climb 2 m, then turn right 90 degrees."  # in no suite
 
 
 class RawDecoder:
-    """The base GGUF in plain llama.cpp: a fixed prompt (``prefill``), then, on each ``decode_rate``,
+    """A GGUF in plain llama.cpp: a fixed prompt (``prefill``), then, on each ``decode_rate``,
     fixed program text fed after it one token per decode call, as generation does, without sampling
     or an adapter."""
 
@@ -139,19 +139,24 @@ def main() -> None:
     build_s = time.perf_counter() - started if built else None
     tasks = {suite: load_suite(suite)[1][:args.n] for suite in SUITES}
     programs = "\n".join(task.reference for suite in SUITES for task in tasks[suite] if task.reference)
-    merged_params = dict(params, **{"model.path": str(merged_file), "model.lora_path": "",
-                                    "model.prompt_style": choice.prompt_style, "model.merge_adapter": False})
+
+    def merged_model(**extra) -> LlamaCppModel:
+        """The merged model as the node finds it (hashing the base and the adapter), of ``--merge-type``."""
+        path = ensure_merged(choice.path, choice.lora_path, quant=args.merge_type)
+        return LlamaCppModel.from_params(dict(params, **{"model.path": str(path), "model.lora_path": "",
+                                                         "model.prompt_style": choice.prompt_style,
+                                                         "model.merge_adapter": False}, **extra))
+
     raw_prompt = " ".join(message["content"] for message in chat_messages(WARM_UP, choice.prompt_style))
 
     loaders = {
         "raw": lambda: RawDecoder(choice.path, raw_prompt, programs, params["model.n_threads"], params["model.n_ctx"]),
         "raw-merged": lambda: RawDecoder(merged_file, raw_prompt, programs, params["model.n_threads"],
                                          params["model.n_ctx"]),
-        "merged": lambda: LlamaCppModel.from_params(merged_params),
+        "merged": merged_model,
         "adapter": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": False})),
-        "lookup": lambda: LlamaCppModel.from_params(dict(merged_params,
-                                                         **{"model.prompt_lookup_tokens": args.lookup_tokens})),
-        "grammar": lambda: LlamaCppModel.from_params(dict(merged_params, **{"model.grammar": True})),
+        "lookup": lambda: merged_model(**{"model.prompt_lookup_tokens": args.lookup_tokens}),
+        "grammar": lambda: merged_model(**{"model.grammar": True}),
     }
     runner = MissionRunner(SimulatedVehicle(BENCHMARK_START), config.safety_limits(params),
                            config.execution_limits(params))
@@ -179,7 +184,8 @@ def main() -> None:
     rows: dict[str, dict[str, list[dict]]] = {name: {suite: [] for suite in SUITES} for name in configs}
     for suite in SUITES:
         for number, task in enumerate(tasks[suite]):
-            for name in RAW_ROWS[number % 2:] + RAW_ROWS[:number % 2]:
+            turn = number % len(RAW_ROWS)
+            for name in RAW_ROWS[turn:] + RAW_ROWS[:turn]:
                 raw_rates[name].append(models[name].decode_rate())
             shift = number % len(configs)
             for name in configs[shift:] + configs[:shift]:

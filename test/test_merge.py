@@ -43,7 +43,7 @@ def test_the_merge_is_reused_from_the_cache(merged, cache, monkeypatch):
 def test_the_merge_changes_only_the_adapted_tensors_and_the_file_type(quant, merged, tmp_path):
     path = merged if quant == merge.QUANT else merge.ensure_merged(SHIPPED.path, SHIPPED.lora_path, tmp_path,
                                                                    quant=quant)
-    assert quant in path.name
+    assert quant in path.name and path != merge.merged_path(SHIPPED.path, SHIPPED.lora_path, tmp_path, "q5_1")
     base, out = gguf.GGUFReader(str(SHIPPED.path)), gguf.GGUFReader(str(path))
     adapted = {t.name.rsplit(".", 1)[0] for t in gguf.GGUFReader(str(SHIPPED.lora_path)).tensors}
     assert [t.name for t in out.tensors] == [t.name for t in base.tensors]
@@ -58,6 +58,13 @@ def test_the_merge_changes_only_the_adapted_tensors_and_the_file_type(quant, mer
         if name != "general.file_type":
             assert out.fields[name].contents() == field.contents(), name
     assert out.fields["general.file_type"].contents() == gguf.LlamaFileType[f"MOSTLY_{quant.upper()}"]
+    # one adapted weight holds W + scale * B @ A, nearer to it than to W alone
+    pairs, scale = merge.lora_pairs(SHIPPED.lora_path, merge.open_adapter(SHIPPED.lora_path), base)
+    name = "blk.0.attn_q.weight"
+    weight = merge._dequantize(next(t for t in base.tensors if t.name == name))
+    wanted = weight + scale * (pairs[name].b @ pairs[name].a)
+    written = merge._dequantize(next(t for t in out.tensors if t.name == name))
+    assert np.abs(written - wanted).mean() < np.abs(written - weight).mean()
     assert LlamaCppModel(path, None, SHIPPED.prompt_style, n_threads=1).generate("Climb 2 m.").completion_tokens > 0
 
 
@@ -108,7 +115,7 @@ def test_a_bad_adapter_is_refused_with_the_reason(tmp_path):
         merge.merge(SHIPPED.path, text, tmp_path / "out.gguf")
     with pytest.raises(merge.AdapterError, match="not a llama.cpp LoRA adapter"):
         merge.merge(SHIPPED.path, SHIPPED.path, tmp_path / "out.gguf")
-    with pytest.raises(ValueError, match="merge type 'q4_1'"):  # it would erase the fine-tune
+    with pytest.raises(ValueError, match="merge type 'q4_1'"):  # a 4-bit type would erase the fine-tune
         merge.merge(SHIPPED.path, SHIPPED.lora_path, tmp_path / "out.gguf", "q4_1")
     assert list(tmp_path.iterdir()) == [text]
 
