@@ -96,3 +96,36 @@ def test_every_drawn_spec_stays_inside_the_geofence():
                 x, y = x + dx, y + dy
                 assert (x * x + y * y) ** 0.5 <= rover.GEOFENCE_M
 
+
+
+def test_rover_wordings_say_only_what_the_plan_does():
+    """The wording faults the v3 data fixed stay fixed: "back to the start" / "every move" only for a
+    retrace that ends there (its position equal to the start's in the plan), "long sides first" only
+    for the longer side, no doubled "then", and a repeated group of several steps only in sentence or
+    "Step N:" sequences, where its scope ends with its sentence."""
+    rng = random.Random(5)
+    sampler, wording = rover.RoverSampler(rover.RoverSamplerConfig(), rng), rover.RoverWording(rng)
+    every_move = {text for text, _ in rover.RETRACE_ALL}
+    seen = {"to_start": 0, "partial": 0, "rectangle": 0, "group": 0}
+    for _ in range(3000):
+        spec = sampler.draw()
+        text, form, _ = wording.instruction(spec)
+        assert "then then" not in text.lower(), text
+        for index, step in enumerate(spec.steps):
+            if isinstance(step, rover.Retrace):
+                travelled = [sum(axis) for axis in zip(*(action[:2] for action in plan(spec.steps[:index + 1])))]
+                assert step.to_start == (step.moves == index), spec
+                assert not step.to_start or travelled == pytest.approx([0.0, 0.0], abs=1e-6), spec
+                said = {wording.clause(step)[0] for _ in range(40)}
+                seen["to_start" if step.to_start else "partial"] += 1
+                assert step.to_start or not said & every_move, (spec, said & every_move)
+            if isinstance(step, Shape) and step.kind == "rectangle":
+                seen["rectangle"] += 1
+                for _ in range(20):
+                    shape_text = wording.shape(step)[0]
+                    if "sides first" in shape_text:
+                        assert ("long sides first" in shape_text) == (step.sides[0] > step.sides[1]), (step, shape_text)
+            if isinstance(step, Repeat) and len(step.steps) > 1 and len(spec.steps) > 1:
+                seen["group"] += 1
+                assert form.split("/")[1] in ("sentences", "steps"), (form, text)
+    assert all(seen.values()), seen
