@@ -106,7 +106,8 @@ def test_rover_wordings_say_only_what_the_plan_does():
     rng = random.Random(5)
     sampler, wording = rover.RoverSampler(rover.RoverSamplerConfig(), rng), rover.RoverWording(rng)
     every_move = {text for text, _ in rover.RETRACE_ALL}
-    seen = {"to_start": 0, "partial": 0, "rectangle": 0, "group": 0}
+    assert not [text for texts in rover.RETRACE.values() for text, _ in texts if text.startswith("then ")]
+    seen = {"to_start": 0, "partial": 0, "long first": 0, "short first": 0, "group": 0}
     for _ in range(3000):
         spec = sampler.draw()
         text, form, _ = wording.instruction(spec)
@@ -120,11 +121,11 @@ def test_rover_wordings_say_only_what_the_plan_does():
                 seen["to_start" if step.to_start else "partial"] += 1
                 assert step.to_start or not said & every_move, (spec, said & every_move)
             if isinstance(step, Shape) and step.kind == "rectangle":
-                seen["rectangle"] += 1
                 for _ in range(20):
                     shape_text = wording.shape(step)[0]
                     if "sides first" in shape_text:
                         assert ("long sides first" in shape_text) == (step.sides[0] > step.sides[1]), (step, shape_text)
+                        seen["long first" if step.sides[0] > step.sides[1] else "short first"] += 1
             if isinstance(step, Repeat) and len(step.steps) > 1 and len(spec.steps) > 1:
                 seen["group"] += 1
                 assert form.split("/")[1] in ("sentences", "steps"), (form, text)
