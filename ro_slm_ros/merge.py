@@ -44,8 +44,7 @@ class LoraPair:
 
 def merged_path(base: Path, adapter: Path, cache: Path | None = None, quant: str = QUANT) -> Path:
     """Where the merge of ``adapter`` into ``base`` as ``quant`` is cached (the file may not exist yet)."""
-    if quant not in MERGE_TYPES:  # before hashing, which takes seconds
-        raise ValueError(f"merge type {quant!r}: use one of {', '.join(MERGE_TYPES)}")
+    _check_merge_type(quant)  # before hashing, which takes seconds
     digest = hashlib.sha256(f"merge {MERGE_FORMAT} {quant}\n".encode())
     for path in (base, adapter):
         with open(path, "rb") as source:
@@ -117,13 +116,12 @@ def merge(base: Path, adapter: Path, out: Path, quant: str = QUANT) -> Path:
     """Write the merge of ``adapter`` into ``base`` at ``out`` as ``quant`` (one of ``MERGE_TYPES``), atomically."""
     import gguf
 
-    if quant not in MERGE_TYPES:
-        raise ValueError(f"merge type {quant!r}: use one of {', '.join(MERGE_TYPES)}")
+    _check_merge_type(quant)
     adapter_reader = open_adapter(adapter)  # first: reading the base takes seconds
     reader = gguf.GGUFReader(str(base))
     pairs, scale = lora_pairs(adapter, adapter_reader, reader)
     file_type = gguf.LlamaFileType[f"MOSTLY_{quant.upper()}"]
-    quant = gguf.GGMLQuantizationType[quant.upper()]
+    tensor_type = gguf.GGMLQuantizationType[quant.upper()]
     out.parent.mkdir(parents=True, exist_ok=True)
     descriptor, temporary = tempfile.mkstemp(dir=out.parent, prefix=out.name + ".", suffix=".part")
     os.close(descriptor)
@@ -146,9 +144,9 @@ def merge(base: Path, adapter: Path, out: Path, quant: str = QUANT) -> Path:
         for tensor in reader.tensors:
             if tensor.name in pairs:
                 shape = _numpy_shape(tensor)
-                block, size = gguf.GGML_QUANT_SIZES[quant]
+                block, size = gguf.GGML_QUANT_SIZES[tensor_type]
                 writer.add_tensor_info(tensor.name, shape, np.dtype(np.float32),
-                                       shape[0] * shape[1] // block * size, raw_dtype=quant)
+                                       shape[0] * shape[1] // block * size, raw_dtype=tensor_type)
             else:
                 writer.add_tensor_info(tensor.name, tensor.data.shape, tensor.data.dtype, tensor.data.nbytes,
                                        raw_dtype=tensor.tensor_type)
@@ -161,13 +159,18 @@ def merge(base: Path, adapter: Path, out: Path, quant: str = QUANT) -> Path:
                 writer.write_tensor_data(tensor.data)
             else:
                 weight = _dequantize(tensor) + scale * (pair.b @ pair.a)
-                writer.write_tensor_data(gguf.quants.quantize(weight, quant))
+                writer.write_tensor_data(gguf.quants.quantize(weight, tensor_type))
         writer.close()
         os.replace(temporary, out)
     finally:
         if os.path.exists(temporary):
             os.unlink(temporary)
     return out
+
+
+def _check_merge_type(quant: str) -> None:
+    if quant not in MERGE_TYPES:
+        raise ValueError(f"merge type {quant!r}: use one of {', '.join(MERGE_TYPES)}")
 
 
 def _numpy_shape(tensor) -> tuple[int, ...]:

@@ -97,7 +97,6 @@ def test_every_drawn_spec_stays_inside_the_geofence():
                 assert (x * x + y * y) ** 0.5 <= rover.GEOFENCE_M
 
 
-
 def test_rover_wordings_say_only_what_the_plan_does():
     """The wording faults the v3 data fixed stay fixed: "back to the start" / "every move" only for a
     retrace that ends there (its position equal to the start's in the plan), "long sides first" only
