@@ -8,7 +8,8 @@ contract (``rover_contract.py``); ``profiles.py`` pairs each contract with its r
 Frames and units
 ----------------
 * World frame: local NED (x north, y east, z down), metres, origin at home on the ground.
-* Body frame: x forward, y right, z up, metres. ``body_to_world`` converts a body offset.
+* Body frame: x forward, y right, z up, metres. ``body_to_world`` converts a body offset, and
+  ``aw.move`` flies one.
 * Yaw: degrees in [0, 360), 0 = north, positive clockwise seen from above.
 * A state transition is ``[dx, dy, dz, dyaw]``: NED metres and degrees wrapped to (-180, 180].
 """
@@ -87,6 +88,10 @@ SKILLS: dict[str, Skill] = {
         Skill("fly_to", (Param("point", "vector3", "m, world NED"),), "None", True,
               f"Fly in a straight line to the absolute world NED point [x, y, z] at "
               f"{FLY_SPEED_M_S:g} m/s, keeping the heading. z is down: z = -10 is 10 m above home."),
+        Skill("move", (Param("forward", "number", "m, body"), Param("right", "number", "m, body"),
+                       Param("up", "number", "m, body")), "None", True,
+              f"Fly in a straight line by the body-frame offset (forward, right, up) from the current "
+              f"position at {FLY_SPEED_M_S:g} m/s, keeping the heading: aw.fly_to of that world point."),
         Skill("get_yaw", (), "float, degrees in [0, 360)", False,
               "Current heading: 0 = north, 90 = east, clockwise positive."),
         Skill("set_yaw", (Param("deg", "number", "degrees, absolute"),), "None", True,
@@ -139,6 +144,9 @@ def skill_end_pose(name: str, args: tuple, pose: tuple[float, float, float, floa
     x, y, z, yaw = pose
     if name == "fly_to":
         return (*args[0], yaw)
+    if name == "move":
+        dx, dy, dz = body_to_world((args[0], args[1], args[2]), yaw)
+        return (x + dx, y + dy, z + dz, yaw)
     if name == "set_yaw":
         return (x, y, z, wrap_heading(args[0]))
     if name == "takeoff":

@@ -4,7 +4,10 @@
 * ``gsce`` (``rover-gsce``): the long prompt in the style of the GSCE baseline (guidelines, the
   skill API, frame and yaw rules with the body-to-world transform, worked examples), for untuned or
   large models.
-* ``compact`` (``rover-compact``): the short prompt that the fine-tuned models are trained and run with.
+* ``compact`` (``rover-compact``): the short prompt of the fine-tuned models whose programs write
+  each body-frame move out with ``aw.fly_to`` (the ``blocks`` program style).
+* ``moves``: the short prompt of the ``moves`` program style, where each body-frame or vertical
+  move is one ``aw.move`` call.
 * ``table``: the short prompt of the table answer form: the model writes only one literal table of
   steps, and ``program_text`` completes it with ``TABLE_LOOP``, the same loop for every program.
 """
@@ -75,11 +78,17 @@ def compact_system_prompt() -> str:
     return "Write a Python program for the drone API `aw` (world frame NED, yaw clockwise from north)."
 
 
+def moves_system_prompt() -> str:
+    return ("Write a Python program for the drone API `aw` (world frame NED, yaw clockwise from north, "
+            "aw.move in the body frame).")
+
+
 def table_system_prompt() -> str:
     return "Write the steps table for the drone API `aw` (world frame NED, yaw clockwise from north)."
 
 
-PROMPT_STYLES = {"gsce": gsce_system_prompt, "compact": compact_system_prompt, "table": table_system_prompt}
+PROMPT_STYLES = {"gsce": gsce_system_prompt, "compact": compact_system_prompt, "moves": moves_system_prompt,
+                 "table": table_system_prompt}
 
 # The table answer form: a list of (kind, a, b, c) steps that this loop flies. Kinds: "body"
 # (forward, right, up m), "world" (north, east, up m), "turn" (a degrees, clockwise positive),

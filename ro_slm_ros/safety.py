@@ -121,15 +121,22 @@ class SafetyGuard:
         self._check("fly_to", (point,))
         self.vehicle.fly_to(point)
 
+    def move(self, forward: float, right: float, up: float) -> None:
+        # The world point is resolved once, from the state the check read, and that point is sent:
+        # re-reading the state after the check could send a target that was never checked.
+        self.vehicle.fly_to(self._check("move", (forward, right, up)))
+
     def set_yaw(self, deg: float) -> None:
         self.vehicle.set_yaw(deg)
 
-    def _check(self, name: str, args: tuple[Any, ...]) -> None:
+    def _check(self, name: str, args: tuple[Any, ...]) -> list[float]:
+        """The checked target position of motion ``name``; SkillError if it breaks the limits."""
         state = self.vehicle.state()
         x, y, z, _ = skill_end_pose(name, args, state.pose, state.airborne)
         problem = geofence_violation(self.limits, x, y) or altitude_violation(self.limits, z)
         if problem:
             raise SkillError(f"safety guard refused aw.{name}: {problem}")
+        return [x, y, z]
 
 
 class RoverSafetyGuard:

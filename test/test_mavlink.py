@@ -291,3 +291,12 @@ def test_tcp_eof_reconnects_with_backoff_without_spinning_or_spamming(free_tcp_p
     finally:
         vehicle.close()
         emulator.stop()
+
+
+def test_move_flies_the_body_offset_on_both_autopilots(flight):
+    emulator, vehicle = flight
+    runner = MissionRunner(vehicle)
+    outcome = runner.execute(runner.preflight("aw.set_yaw(90)\naw.move(3, 0, 1)"))
+    assert outcome.state == "done", outcome.detail
+    assert outcome.actions[1][:3] == pytest.approx([0, 3, -1], abs=0.35)
+    assert emulator.position == pytest.approx((0, 3, -11), abs=0.35)

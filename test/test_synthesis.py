@@ -13,7 +13,7 @@ from ro_slm_ros.cli import main
 from ro_slm_ros.config import shipped_models
 from ro_slm_ros.synthesis.decontamination import Decontaminator
 from ro_slm_ros.prompt import chat_messages, program_text
-from ro_slm_ros.synthesis.programs import compile_program, compile_table, strip_comments, verify
+from ro_slm_ros.synthesis.programs import PROGRAM_STYLE_PROMPTS, compile_program, compile_table, strip_comments, verify
 from ro_slm_ros.synthesis.run import Admission, SynthConfig, benchmark_instructions, dev_suite_paths, synthesize
 from ro_slm_ros.synthesis.tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square,
                                         TakeOff, TaskSampler, SamplerConfig, TaskSpec, Turn, expected_transitions)
@@ -246,7 +246,7 @@ def compositional_config(**overrides):
     return SynthConfig(plans=400, compositional_share=1.0, sampler=SamplerConfig(distance_m=(2, 12)), **overrides)
 
 
-@pytest.fixture(scope="module", params=["blocks", "table"])
+@pytest.fixture(scope="module", params=["blocks", "moves", "table"])
 def compositional(request, tmp_path_factory):
     out = tmp_path_factory.mktemp(f"compositional-{request.param}")
     stats = synthesize(compositional_config(program_style=request.param), out, seed=11)
@@ -258,7 +258,7 @@ def test_each_compositional_form_appears_and_every_sample_verifies(compositional
     rows = read(out / "train.jsonl") + read(out / "val.jsonl")
     assert stats["verification"]["failed"] == 0 and len(rows) > 1000
     seen = {}
-    prompt = "table" if style == "table" else "compact"
+    prompt = PROGRAM_STYLE_PROMPTS[style]
     for row in rows:
         answer = row["messages"][2]["content"]
         assert row["messages"][0]["content"] == chat_messages("", prompt)[0]["content"]
@@ -267,6 +267,10 @@ def test_each_compositional_form_appears_and_every_sample_verifies(compositional
             seen[form] = seen.get(form, 0) + 1
         if style == "table":  # the answer is the table alone: one line, no loop, no import
             assert answer.startswith("steps = [") and answer.count("\n") == 1 and "aw." not in answer, answer
+        if style == "moves":  # body-frame moves are aw.move calls, never the body-to-world line
+            assert "math.sin(yaw)" not in answer and "forward, right, up =" not in answer, answer
+    if style == "moves":
+        assert sum("aw.move(" in row["messages"][2]["content"] for row in rows) > len(rows) / 2
     missing = COMPOSITIONAL_FORMS - set(seen)
     assert not missing, missing
     assert all(seen[form] >= 3 for form in COMPOSITIONAL_FORMS), seen

@@ -4,7 +4,8 @@ The style: ``import math`` first, then one block per step, positions read right 
 absolute ``set_yaw`` for stated headings and relative ``set_yaw(aw.get_yaw() +/- a)`` for turns.
 The style is chosen so that a small model copies fixed text and only fills in numbers and signs:
 
-* every body-frame move is the same line, ``BODY_TARGET``, after ``forward, right, up = ...``;
+* every body-frame move is the same line, ``BODY_TARGET``, after ``forward, right, up = ...``
+  (in the ``moves`` style, one ``aw.move(forward, right, up)`` call, and a vertical move too);
 * each world square is ``legs = [...]`` and the same ``for side in range(4)`` loop over it; a
   square described by its relation to the one before (the same again, reversed, mirrored) derives
   its ``legs`` from that one's in one fixed line instead of listing them anew (so does a
@@ -45,6 +46,13 @@ LEGS_FROM_PREVIOUS = {"repeat": None,
                       "figure-8 reversed": "legs = [(dx, dy) for dx, dy in reversed(legs)]"}
 
 
+def _body_lines(forward: str, right: str, up: str, moves: bool) -> list[str]:
+    """One body-frame move: ``aw.move`` in the moves style, the position and ``BODY_TARGET`` otherwise."""
+    if moves:
+        return [f"aw.move({forward}, {right}, {up})"]
+    return [POSITION, YAW, f"forward, right, up = {forward}, {right}, {up}", BODY_TARGET]
+
+
 def _signed(amount: str, sign: int) -> str:
     return amount if sign > 0 else f"-{amount}"
 
@@ -74,12 +82,14 @@ def _body_offset_exprs(move: Move) -> tuple[str, str, str]:
     return forward, right, up
 
 
-def _move_lines(move: Move) -> list[str]:
+def _move_lines(move: Move, moves: bool) -> list[str]:
     d = str(move.distance)
     if move.direction in ("up", "down"):
+        if moves:
+            return [f"aw.move(0, 0, {_signed(d, 1 if move.direction == 'up' else -1)})"]
         return [POSITION, f"aw.fly_to([x, y, {shifted('z', d, -1 if move.direction == 'up' else 1)}])"]
     if move.frame == "body":
-        return [POSITION, YAW, f"forward, right, up = {', '.join(_body_offset_exprs(move))}", BODY_TARGET]
+        return _body_lines(*_body_offset_exprs(move), moves)
     if move.angle is not None:  # slanted, in the world frame: the horizontal part on its axis
         forward, right, up = _body_offset_exprs(move)
         return [POSITION, f"aw.fly_to([{_axis_term('x', forward)}, {_axis_term('y', right)}, "
@@ -97,10 +107,10 @@ def _axis_term(base: str, amount: str, down: bool = False) -> str:
     return shifted(base, magnitude, (-1 if negative else 1) * (-1 if down else 1))
 
 
-def _offset_lines(offset: Offset) -> list[str]:
+def _offset_lines(offset: Offset, moves: bool) -> list[str]:
     f, r, u = (str(v) for v in (offset.forward, offset.right, offset.up))
     if offset.frame == "body":
-        return [POSITION, YAW, f"forward, right, up = {f}, {r}, {u}", BODY_TARGET]
+        return _body_lines(f, r, u, moves)
     return [POSITION, f"aw.fly_to([{_axis_term('x', f)}, {_axis_term('y', r)}, {_axis_term('z', u, down=True)}])"]
 
 
@@ -111,7 +121,7 @@ RECTANGLE_HEADING = {"travel": LEG_HEADING["travel"], "tail": LEG_HEADING["oppos
                      "outward": "math.degrees(math.atan2(next_dy, next_dx)) + 180"}
 
 
-def _shape_lines(shape: Shape) -> list[str]:
+def _shape_lines(shape: Shape, moves: bool) -> list[str]:
     """Every shape is ``legs = [...]`` and one ``for side in range(n)`` loop over it."""
     n = shape.count
     if shape.frame == "body":
@@ -120,7 +130,7 @@ def _shape_lines(shape: Shape) -> list[str]:
                 f"for side in range({n}):",
                 "    if side > 0:",
                 f"        aw.set_yaw(aw.get_yaw() {sign} {shape.exterior:g})",
-                f"    {POSITION}", f"    {YAW}", "    forward, right, up = legs[side], 0, 0", f"    {BODY_TARGET}"]
+                *(f"    {line}" for line in _body_lines("legs[side]", "0", "0", moves))]
     if shape.axis_aligned:
         offsets = [(int(north), int(east)) for north, east in shape.leg_offsets()]
         lines = ["legs = [" + ", ".join(f"({dx}, {dy})" for dx, dy in offsets) + "]"]
@@ -152,7 +162,7 @@ def _relation(square: Square, previous: Square) -> str | None:
     return square.relation
 
 
-def _square_lines(square: Square, previous: Square | None) -> list[str]:
+def _square_lines(square: Square, previous: Square | None, moves: bool) -> list[str]:
     """``previous``: the last world-frame square before this one, whose ``legs`` the program holds."""
     side = str(square.side)
     if square.frame == "body" and square.heading in ("turn-right", "turn-left"):
@@ -160,10 +170,12 @@ def _square_lines(square: Square, previous: Square | None) -> list[str]:
         return ["for side in range(4):",
                 "    if side > 0:",
                 f"        aw.set_yaw(aw.get_yaw() {sign} 90)",
-                f"    {POSITION}", f"    {YAW}", f"    forward, right, up = {side}, 0, 0", f"    {BODY_TARGET}"]
+                *(f"    {line}" for line in _body_lines(side, "0", "0", moves))]
     offsets = [_leg_offset(leg, square.side) for leg in square.legs]
     if square.frame == "body":
         table = ", ".join(f"({f}, {r})" for f, r in offsets)
+        if moves:
+            return [f"for forward, right in [{table}]:", "    aw.move(forward, right, 0)"]
         return [YAW, "up = 0", f"for forward, right in [{table}]:", f"    {POSITION}", f"    {BODY_TARGET}"]
     relation = _relation(square, previous) if previous is not None else None
     if relation in LEGS_FROM_PREVIOUS:
@@ -231,7 +243,9 @@ def _points_needed(steps: tuple[Step, ...]) -> set[int | None]:
     return needed
 
 
-def compile_program(steps: tuple[Step, ...], comments: bool = False) -> str:
+def compile_program(steps: tuple[Step, ...], comments: bool = False, moves: bool = False) -> str:
+    """The program of ``steps``; ``moves``: the moves style, each body-frame or vertical move one
+    ``aw.move`` call."""
     blocks: list[list[str]] = []
     previous_square: Square | None = None
     needed = _points_needed(steps)
@@ -245,11 +259,11 @@ def compile_program(steps: tuple[Step, ...], comments: bool = False) -> str:
         if isinstance(step, Turn):
             return _turn_lines(step)
         if isinstance(step, Move):
-            return _move_lines(step)
+            return _move_lines(step, moves)
         if isinstance(step, Offset):
-            return _offset_lines(step)
+            return _offset_lines(step, moves)
         if isinstance(step, Shape):
-            return _shape_lines(step)
+            return _shape_lines(step, moves)
         if isinstance(step, Repeat):
             inner = [line for s in step.body for line in step_lines(s)]
             return [f"for repeat in range({step.times}):"] + [f"    {line}" for line in inner]
@@ -259,7 +273,7 @@ def compile_program(steps: tuple[Step, ...], comments: bool = False) -> str:
             return [f"aw.fly_to({_point_name(step.target)})"]
         if isinstance(step, Retrace):
             return [f"aw.fly_to({_point_name(index - 1 if index else None)})" for index in step.moves]
-        lines = _square_lines(step, previous_square)
+        lines = _square_lines(step, previous_square, moves)
         if step.frame == "world":
             previous_square = step
         return lines
@@ -363,7 +377,7 @@ def compile_table(steps: tuple[Step, ...], comments: bool = False) -> str:
 
 
 # Each program style and the prompt style its models are trained and run with
-PROGRAM_STYLE_PROMPTS = {"blocks": "compact", "table": "table"}
+PROGRAM_STYLE_PROMPTS = {"blocks": "compact", "moves": "moves", "table": "table"}
 PROGRAM_STYLES = tuple(PROGRAM_STYLE_PROMPTS)
 
 
@@ -406,7 +420,10 @@ def verify(source: str, expected: list[list[float]], tolerance: float = 1e-3,
 def verified_program(spec: TaskSpec, comments: bool, style: str = "blocks") -> tuple[str, Verification]:
     if style not in PROGRAM_STYLES:
         raise ValueError(f"unknown program style {style!r}; styles are {', '.join(PROGRAM_STYLES)}")
-    source = (compile_table if style == "table" else compile_program)(spec.steps, comments=True)
+    if style == "table":
+        source = compile_table(spec.steps, comments=True)
+    else:
+        source = compile_program(spec.steps, comments=True, moves=style == "moves")
     if not comments:
         source = strip_comments(source)
     return source, verify(program_text(source, PROGRAM_STYLE_PROMPTS[style]), spec.transitions)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from .. import rover_contract
-from ..contract import AIRBORNE_MIN_ALTITUDE_M, GROUND_Z_M, wrap_delta, wrap_heading
+from ..contract import AIRBORNE_MIN_ALTITUDE_M, GROUND_Z_M, skill_end_pose, wrap_delta, wrap_heading
 from ..errors import ProgramAborted, SkillError
 
 POLL_PERIOD_S = 0.02
@@ -118,6 +118,12 @@ class Vehicle(Robot):
 
     @abc.abstractmethod
     def set_yaw(self, deg: float) -> None: ...
+
+    def move(self, forward: float, right: float, up: float) -> None:
+        """The body offset resolved once, from the current state, and flown as ``fly_to`` of that
+        point, so that every backend flies it the way it flies any straight leg."""
+        state = self.state()
+        self.fly_to(list(skill_end_pose("move", (forward, right, up), state.pose, state.airborne)[:3]))
 
     def get_yaw(self) -> float:
         return self.state().yaw_deg
