@@ -41,7 +41,7 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("model.path", "", "GGUF model file; empty means the model that models/default.yaml names"),
     ParamSpec("model.lora_path", "", "GGUF LoRA adapter; empty means none, or models/default.yaml's when model.path is empty"),
     ParamSpec("model.merge_adapter", True, "load the base with the adapter merged into it (Q8_0, built on first use into $ROSLM_CACHE/merged/, by default ~/.cache/ro_slm_ros/merged/), so that no adapter runs at generation time; false applies the adapter at run time"),
-    ParamSpec("model.prompt_style", "", "system prompt: 'gsce' (long, for untuned models), 'compact' (fine-tuned, whole programs) or 'table' (fine-tuned, a steps table that the runtime completes with its fixed loop), 'rover-gsce' or 'rover-compact' under robot.profile rover; empty means models/default.yaml's", ("", *ALL_PROMPT_STYLES)),
+    ParamSpec("model.prompt_style", "", "system prompt: 'gsce' (long, for untuned models), 'compact' (fine-tuned, whole programs), 'moves' (fine-tuned, whole programs with aw.move for body-frame moves) or 'table' (fine-tuned, a steps table that the runtime completes with its fixed loop), 'rover-gsce' or 'rover-compact' under robot.profile rover; empty means models/default.yaml's", ("", *ALL_PROMPT_STYLES)),
     ParamSpec("model.n_threads", 2, "CPU threads for llama.cpp"),
     ParamSpec("model.n_ctx", 2048, "context window in tokens"),
     ParamSpec("model.temperature", 0.0, "sampling temperature; 0 is greedy"),

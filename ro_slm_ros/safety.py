@@ -100,9 +100,15 @@ class SafetyGuard:
     def __init__(self, vehicle: Any, limits: SafetyLimits):
         self.vehicle = vehicle
         self.limits = limits
+        self._read: Any = None  # the state that the next motion is resolved from, if one was read for it
 
     def state(self):
-        return self.vehicle.state()
+        """The vehicle's state. The recorder reads it just before each motion call, and the
+        mission checks that call against the plan from this reading; the next motion's target is
+        resolved from the same reading, so that the point checked here, the point checked against
+        the plan and the point sent are one point."""
+        self._read = self.vehicle.state()
+        return self._read
 
     def get_yaw(self) -> float:
         return self.vehicle.get_yaw()
@@ -115,6 +121,7 @@ class SafetyGuard:
         self.vehicle.takeoff()
 
     def land(self) -> None:
+        self._read = None
         self.vehicle.land()
 
     def fly_to(self, point: list[float]) -> None:
@@ -122,16 +129,19 @@ class SafetyGuard:
         self.vehicle.fly_to(point)
 
     def move(self, forward: float, right: float, up: float) -> None:
-        # The world point is resolved once, from the state the check read, and that point is sent:
-        # re-reading the state after the check could send a target that was never checked.
+        # A relative move is sent as the world point it was checked as: resolving it again from a
+        # later reading could send a target that neither check saw.
         self.vehicle.fly_to(self._check("move", (forward, right, up)))
 
     def set_yaw(self, deg: float) -> None:
+        self._read = None
         self.vehicle.set_yaw(deg)
 
     def _check(self, name: str, args: tuple[Any, ...]) -> list[float]:
         """The checked target position of motion ``name``; SkillError if it breaks the limits."""
-        state = self.vehicle.state()
+        state, self._read = self._read or self.vehicle.state(), None
+        if name == "move" and not state.airborne:
+            raise SkillError("aw.move() needs the vehicle airborne; call aw.takeoff() first")
         x, y, z, _ = skill_end_pose(name, args, state.pose, state.airborne)
         problem = geofence_violation(self.limits, x, y) or altitude_violation(self.limits, z)
         if problem:

@@ -46,7 +46,7 @@ def expressions():
 
 def statements():
     expression = expressions()
-    skill = st.tuples(st.sampled_from(sorted(SKILLS)), st.lists(expression, max_size=2)).map(
+    skill = st.tuples(st.sampled_from(sorted(SKILLS)), st.lists(expression, max_size=3)).map(
         lambda t: f"aw.{t[0]}({', '.join(t[1])})")
     simple = st.one_of(
         st.tuples(names, expression).map(lambda t: f"{t[0]} = {t[1]}"),

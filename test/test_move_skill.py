@@ -3,10 +3,11 @@ import math
 
 import pytest
 
-from ro_slm_ros.contract import body_to_world
 from ro_slm_ros.errors import SkillError
-from ro_slm_ros.mission import MissionRunner
+from ro_slm_ros.executor import ProgramError, ProgramRejected, parse_program
+from ro_slm_ros.mission import MissionRunner, Rejected
 from ro_slm_ros.preflight import PlanRejected, SafetyLimits, check_plan, dry_run
+from ro_slm_ros.rehearsal import rehearse
 from ro_slm_ros.safety import SafetyGuard
 from ro_slm_ros.vehicles import VehicleState
 from ro_slm_ros.vehicles.kinematic import SimulatedVehicle
@@ -22,7 +23,9 @@ def test_move_is_the_body_to_world_line_at_every_heading(yaw):
         "aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), "
         "y + forward * math.sin(yaw) + right * math.cos(yaw), z - up])", start).actions
     assert by_move == by_line
-    assert by_move[0][:3] == pytest.approx(list(body_to_world((4, -3, 2), yaw)), abs=1e-3)
+    rad = math.radians(yaw)  # written out here, not through contract.body_to_world
+    assert by_move[0][:3] == pytest.approx([4 * math.cos(rad) + 3 * math.sin(rad),
+                                            4 * math.sin(rad) - 3 * math.cos(rad), -2], abs=1e-3)
 
 
 def test_move_in_literal_numbers():
@@ -39,7 +42,24 @@ def test_preflight_refuses_a_move_by_where_it_lands():
         check_plan(dry_run("aw.move(0, 0, 21)", start), SafetyLimits())
 
 
-def test_the_guard_refuses_a_move_by_where_it_lands_and_sends_the_point_it_checked():
+class Swaying(SimulatedVehicle):
+    """Reports a heading 10 degrees further round at every reading, and records what it is sent."""
+
+    def __init__(self, start):
+        super().__init__(start)
+        self.readings, self.sent = 0, []
+
+    def state(self):
+        self.readings += 1
+        self.model.yaw_deg = (self.model.yaw_deg + 10) % 360
+        return super().state()
+
+    def fly_to(self, point):
+        self.sent.append(list(point))
+        super().fly_to(point)
+
+
+def test_the_guard_refuses_a_move_by_where_it_lands():
     vehicle = SimulatedVehicle(VehicleState.from_pose(45, 0, -10, 0))
     guard = SafetyGuard(vehicle, SafetyLimits())
     with pytest.raises(SkillError, match="safety guard refused aw.move: .*51.0 m from home"):
@@ -47,6 +67,31 @@ def test_the_guard_refuses_a_move_by_where_it_lands_and_sends_the_point_it_check
     assert vehicle.state().position == (45, 0, -10)
     guard.move(0, 3, 1)  # heading north: right is east
     assert vehicle.state().position == pytest.approx((45, 3, -11))
+
+
+def test_the_guard_sends_the_move_from_the_reading_the_plan_check_saw():
+    vehicle = Swaying(VehicleState.from_pose(0, 0, -10, 0))
+    guard = SafetyGuard(vehicle, SafetyLimits())
+    seen = guard.state()  # what the recorder reads and the mission checks the call against
+    guard.move(10, 0, 0)
+    expected = [10 * math.cos(math.radians(seen.yaw_deg)), 10 * math.sin(math.radians(seen.yaw_deg)), -10]
+    assert vehicle.sent == [pytest.approx(expected)]
+
+
+def test_a_move_on_the_ground_is_refused_before_anything_is_sent():
+    vehicle = SimulatedVehicle(VehicleState.from_pose(0, 0, 0, 0))
+    with pytest.raises(SkillError, match=r"aw.move\(\) needs the vehicle airborne"):
+        SafetyGuard(vehicle, SafetyLimits()).move(1, 0, 0)
+    with pytest.raises(Rejected, match=r"aw.move\(\) needs the vehicle airborne"):
+        MissionRunner(vehicle).preflight("aw.move(1, 0, 0)")
+    assert vehicle.trajectory == [(0.0, 0.0, 0.0, 0.0, 0.0)]
+
+
+def test_move_takes_three_numbers():
+    with pytest.raises(ProgramRejected, match="takes 3 argument"):
+        parse_program("aw.move(1, 2)")
+    with pytest.raises(ProgramError, match="expected a number"):
+        dry_run_error("aw.move([1, 2, 3], 0, 0)")
 
 
 def test_a_move_pushed_off_the_plan_before_flight_is_stopped_with_nothing_sent():
@@ -60,8 +105,6 @@ def test_a_move_pushed_off_the_plan_before_flight_is_stopped_with_nothing_sent()
     assert vehicle.state().position == (0.0, 0.0, -10.0)
 
 
-def test_move_needs_the_vehicle_airborne():
-    vehicle = SimulatedVehicle(VehicleState.from_pose(0, 0, 0, 0))
-    with pytest.raises(SkillError, match="airborne"):
-        vehicle.move(1, 0, 0)
-    assert math.dist(vehicle.state().position, (0, 0, 0)) == 0
+def dry_run_error(source):
+    plan = rehearse(source)
+    raise plan.error

@@ -46,8 +46,9 @@ class SynthConfig:
     # sampler draws exactly what it drew before compositional tasks existed
     compositional_share: float = 0.0
     # "blocks": one block of code per step (loops for squares, shapes and repetitions), under the
-    # "compact" prompt; "table": one literal table of steps, under the "table" prompt, that the
-    # runtime completes with its fixed loop (prompt.TABLE_LOOP). Drone data only.
+    # "compact" prompt; "moves": the same with each body-frame or vertical move one aw.move call,
+    # under the "moves" prompt; "table": one literal table of steps, under the "table" prompt, that
+    # the runtime completes with its fixed loop (prompt.TABLE_LOOP). Drone data only.
     program_style: str = "blocks"
     # "drone" (the aw tasks above) or "rover" (synthesis/rover.py: gv tasks, drawn by ``rover``)
     profile: str = "drone"

@@ -38,7 +38,7 @@ class SynthStep:
     config: str = setting("config/synth.yaml", "synthesis YAML (roslm synth --config)")
     seed: int = setting(0, "synthesis seed")
     plans: int = setting(0, "distinct plans (0: the config's)")
-    program_style: str = setting("", "the programs' style, blocks or table (empty: the config's)")
+    program_style: str = setting("", "the programs' style, blocks, moves or table (empty: the config's)")
 
     def settings(self):
         """The SynthConfig this step synthesises with."""

@@ -122,6 +122,7 @@ class Vehicle(Robot):
     def move(self, forward: float, right: float, up: float) -> None:
         """The body offset resolved once, from the current state, and flown as ``fly_to`` of that
         point, so that every backend flies it the way it flies any straight leg."""
+        self._require_airborne("aw.move()")
         state = self.state()
         self.fly_to(list(skill_end_pose("move", (forward, right, up), state.pose, state.airborne)[:3]))
 
