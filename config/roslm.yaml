@@ -10,7 +10,7 @@
     model.lora_path: ""
     # load the base with the adapter merged into it (Q8_0, built on first use into $ROSLM_CACHE/merged/, by default ~/.cache/ro_slm_ros/merged/), so that no adapter runs at generation time; false applies the adapter at run time
     model.merge_adapter: true
-    # system prompt: 'gsce' (long, for untuned models), 'compact' (fine-tuned, whole programs) or 'table' (fine-tuned, a steps table that the runtime completes with its fixed loop), 'rover-gsce' or 'rover-compact' under robot.profile rover; empty means models/default.yaml's
+    # system prompt: 'gsce' (long, for untuned models), 'compact' (fine-tuned, whole programs), 'moves' (fine-tuned, whole programs with aw.move for body-frame moves) or 'table' (fine-tuned, a steps table that the runtime completes with its fixed loop), 'rover-gsce' or 'rover-compact' under robot.profile rover; empty means models/default.yaml's
     model.prompt_style: ""
     # CPU threads for llama.cpp
     model.n_threads: 2
