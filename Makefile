@@ -1,4 +1,4 @@
-.PHONY: setup demo test model model-rover model-gemma
+.PHONY: setup demo test model model-compositional model-rover model-gemma
 
 VENV := .venv
 
@@ -14,12 +14,17 @@ demo: setup
 test: setup
 	$(VENV)/bin/python -m pytest -q test
 
-# The shipped adapter from this commit's code: synthesis, one SFT stage continuing the adapter in
-# config/start_adapter/ (ro-slm-smollm2-135m-sft8-9-mean.lora.gguf), and export (docs/recipe.md).
-# Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
-RECIPE_OUT ?= runs/compositional
+# The shipped drone adapter from this commit's code: synthesis and two SFT stages of the moves
+# program style continuing models/ro-slm-smollm2-135m-compositional.lora.gguf, then export
+# (docs/recipe.md). Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
+RECIPE_OUT ?= runs/moves
 model: setup
-	$(VENV)/bin/roslm recipe config/recipe_compositional.yaml --out $(RECIPE_OUT)
+	$(VENV)/bin/roslm recipe config/recipe_moves.yaml --out $(RECIPE_OUT)
+
+# The compositional adapter that the moves stages continue, from the adapter in config/start_adapter/.
+COMPOSITIONAL_RECIPE_OUT ?= runs/compositional
+model-compositional: setup
+	$(VENV)/bin/roslm recipe config/recipe_compositional.yaml --out $(COMPOSITIONAL_RECIPE_OUT)
 
 # The shipped rover adapter (robot.profile rover): rover synthesis and one SFT stage continuing the
 # previous rover adapter in config/start_adapter/, then export (docs/profiles.md).

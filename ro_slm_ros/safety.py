@@ -90,7 +90,28 @@ def altitude_violation(limits: SafetyLimits, z: float) -> str | None:
             f"[{limits.min_altitude_m:g}, {limits.max_altitude_m:g}] m")
 
 
-class SafetyGuard:
+class _Guard:
+    """What both guards share: the reading that the next motion is resolved from."""
+
+    def __init__(self, vehicle: Any):
+        self.vehicle = vehicle
+        self._read: Any = None
+
+    def state(self):
+        """The vehicle's state. The recorder reads it just before each motion call, and the
+        mission checks that call against the plan from this reading; the next motion's target is
+        resolved from the same reading, so that the target checked here, the target checked against
+        the plan and the target sent are one target."""
+        self._read = self.vehicle.state()
+        return self._read
+
+    def _reading(self):
+        """The state the next motion is resolved from, used once: the recorder's reading, or a fresh one."""
+        state, self._read = self._read or self.vehicle.state(), None
+        return state
+
+
+class SafetyGuard(_Guard):
     """Stands in front of a vehicle and refuses any motion whose target breaks the limits.
 
     Both the geofence (a disc or a box) and the altitude band are convex, so a straight leg between
@@ -98,17 +119,8 @@ class SafetyGuard:
     """
 
     def __init__(self, vehicle: Any, limits: SafetyLimits):
-        self.vehicle = vehicle
+        super().__init__(vehicle)
         self.limits = limits
-        self._read: Any = None  # the state that the next motion is resolved from, if one was read for it
-
-    def state(self):
-        """The vehicle's state. The recorder reads it just before each motion call, and the
-        mission checks that call against the plan from this reading; the next motion's target is
-        resolved from the same reading, so that the point checked here, the point checked against
-        the plan and the point sent are one point."""
-        self._read = self.vehicle.state()
-        return self._read
 
     def get_yaw(self) -> float:
         return self.vehicle.get_yaw()
@@ -139,7 +151,7 @@ class SafetyGuard:
 
     def _check(self, name: str, args: tuple[Any, ...]) -> list[float]:
         """The checked target position of motion ``name``; SkillError if it breaks the limits."""
-        state, self._read = self._read or self.vehicle.state(), None
+        state = self._reading()
         if name == "move" and not state.airborne:
             raise SkillError("aw.move() needs the vehicle airborne; call aw.takeoff() first")
         x, y, z, _ = skill_end_pose(name, args, state.pose, state.airborne)
@@ -149,39 +161,42 @@ class SafetyGuard:
         return [x, y, z]
 
 
-class RoverSafetyGuard:
+class RoverSafetyGuard(_Guard):
     """Stands in front of a rover and refuses any move whose target leaves the geofence (a disc, so
-    checking the end of each straight leg is enough). The backend caps the speed."""
+    checking the end of each straight leg is enough). The backend caps the speed. Relative motions
+    are sent as the absolute target they were checked as (``move`` as ``move_to``, ``turn`` as
+    ``turn_to``), resolved from one reading."""
 
     def __init__(self, rover: Any, limits: RoverSafetyLimits):
-        self.vehicle = rover
+        super().__init__(rover)
         self.limits = limits
-
-    def state(self):
-        return self.vehicle.state()
 
     def get_pose(self) -> list[float]:
         return self.vehicle.get_pose()
 
     def move(self, forward_m: float, left_m: float) -> None:
-        self._check("move", (forward_m, left_m))
-        self.vehicle.move(forward_m, left_m)
+        x, y, _, _ = self._check("move", (forward_m, left_m))
+        self.vehicle.move_to(x, y)
 
     def move_to(self, x: float, y: float) -> None:
         self._check("move_to", (x, y))
         self.vehicle.move_to(x, y)
 
     def turn(self, deg: float) -> None:
-        self.vehicle.turn(deg)
+        self.vehicle.turn_to(self._check("turn", (deg,))[3])
 
     def turn_to(self, deg: float) -> None:
+        self._read = None
         self.vehicle.turn_to(deg)
 
     def stop(self) -> None:
+        self._read = None
         self.vehicle.stop()
 
-    def _check(self, name: str, args: tuple[float, ...]) -> None:
-        x, y, _, _ = rover_contract.skill_end_pose(name, args, self.vehicle.state().pose)
-        problem = radius_violation(self.limits.geofence_radius_m, x, y)
+    def _check(self, name: str, args: tuple[float, ...]) -> tuple[float, float, float, float]:
+        """The checked end pose of motion ``name``; SkillError if it leaves the geofence."""
+        end = rover_contract.skill_end_pose(name, args, self._reading().pose)
+        problem = radius_violation(self.limits.geofence_radius_m, end[0], end[1])
         if problem:
             raise SkillError(f"safety guard refused {rover_contract.OBJECT}.{name}: {problem}")
+        return end

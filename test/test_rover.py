@@ -118,6 +118,37 @@ def test_the_rover_guard_refuses_a_target_outside_the_geofence_on_its_own():
     assert guard.get_pose() == pytest.approx([1.5, 0, 0])
 
 
+def test_the_rover_guard_sends_relative_motions_from_the_reading_the_plan_check_saw():
+    class Swaying(SimulatedRover):
+        """Reports a heading 10 degrees further round at every reading, and records what it is sent."""
+
+        def __init__(self):
+            super().__init__(ROVER_START)
+            self.sent = []
+
+        def state(self):
+            self.model.yaw_deg = (self.model.yaw_deg + 10) % 360
+            return super().state()
+
+        def move_to(self, x, y):
+            self.sent.append(("move_to", x, y))
+            super().move_to(x, y)
+
+        def turn_to(self, deg):
+            self.sent.append(("turn_to", deg))
+            super().turn_to(deg)
+
+    rover = Swaying()
+    guard = RoverSafetyGuard(rover, RoverSafetyLimits())
+    seen = guard.state()  # what the recorder reads and the mission checks the call against
+    guard.move(2, 0)
+    yaw = math.radians(seen.yaw_deg)
+    assert rover.sent == [("move_to", pytest.approx(2 * math.cos(yaw)), pytest.approx(2 * math.sin(yaw)))]
+    seen = guard.state()
+    guard.turn(30)
+    assert rover.sent[1] == ("turn_to", pytest.approx((seen.yaw_deg + 30) % 360))
+
+
 def test_the_rover_profile_needs_the_cmd_vel_backend():
     config.validate(dict(config.DEFAULTS, **ROVER_PARAMS))
     with pytest.raises(ValueError, match="needs vehicle.backend in"):

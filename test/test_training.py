@@ -356,14 +356,17 @@ def test_the_recipes_resolve():
     config = Path(__file__).parent.parent / "config"
     text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
-    shipped = recipe.load_recipe(config / "recipe_compositional.yaml")  # make model
-    start = Path(shipped.stages[0]["set"]["init_adapter"])
-    assert (config.parent / start).is_file() and start.suffix == ".gguf"
+    shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
+    assert shipped.prompt_style == "moves" and "moves2 -> export/model.lora.gguf" in recipe.describe(
+        config / "recipe_moves.yaml")
+    compositional = recipe.load_recipe(config / "recipe_compositional.yaml")  # what the moves stages continue
+    for start in (Path(shipped.stages[0]["set"]["init_adapter"]), Path(compositional.stages[0]["set"]["init_adapter"])):
+        assert (config.parent / start).is_file() and start.suffix == ".gguf"
     assert "export:" in recipe.describe(config / "recipe_compositional.yaml")
     assert "table -> export/model.lora.gguf" in recipe.describe(config / "recipe_table.yaml")
     gemma = recipe.load_recipe(config / "recipe_gemma.yaml")  # make model-gemma: from the base, no start adapter
     assert gemma.base == GEMMA and "init_adapter" not in gemma.stages[0]["set"]
-    assert gemma.stages[0]["synth"] == shipped.stages[0]["synth"]
+    assert gemma.stages[0]["synth"] == compositional.stages[0]["synth"]
 
 
 def test_export_gives_a_gguf_adapter_that_llama_cpp_runs_like_the_hf_model(tmp_path, tiny):
