@@ -62,7 +62,7 @@ def _rover_simulator(**kwargs: Any) -> Any:
 
 
 DRONE = RobotProfile("drone", contract.API, BENCHMARK_START, SimulatedVehicle, _drone_end_pose,
-                     SafetyLimits(), SafetyGuard, PROMPT_STYLES, "compact", ("sim", "mavlink"), _drone_simulator,
+                     SafetyLimits(), SafetyGuard, PROMPT_STYLES, "moves", ("sim", "mavlink"), _drone_simulator,
                      flies=True, consistency=consistency.check, rules=RULES)
 ROVER = RobotProfile("rover", rover_contract.API, ROVER_START, SimulatedRover, _rover_end_pose,
                      RoverSafetyLimits(), RoverSafetyGuard, ROVER_PROMPT_STYLES, "rover-compact", ("cmd_vel",),

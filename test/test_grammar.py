@@ -2,6 +2,7 @@
 model's vocabulary: it accepts every program synthesis writes, refuses what the executor refuses at
 the syntax and name level, and under greedy decoding leaves a grammatical program unchanged."""
 import json
+import re
 
 import llama_cpp
 import pytest
@@ -104,6 +105,12 @@ def test_greedy_decoding_under_the_grammar_writes_the_same_grammatical_program(v
         assert constrained.generate(instruction).text == program
 
 
+def outside_strings(text: str) -> str:
+    """``text`` with its string literals emptied (a literal may be cut off at the token limit): the
+    rover's grammar allows strings, so "aw." inside one is text, not a call."""
+    return re.sub(r'"[^"\n]*"?|\'[^\'\n]*\'?', '""', text)
+
+
 def test_decoding_follows_the_grammar_it_is_given():
     """Under the rover's grammar the drone model cannot write its own ``aw`` calls."""
     instruction = "Take off and fly 5 metres north."
@@ -111,7 +118,7 @@ def test_decoding_follows_the_grammar_it_is_given():
     assert "aw." in drone.generate(instruction).text
     under_rover = LlamaCppModel(SHIPPED.path, SHIPPED.lora_path, SHIPPED.prompt_style, n_threads=1, max_tokens=48,
                                 grammar=program_grammar(rover_contract.API))
-    assert "aw." not in under_rover.generate(instruction).text
+    assert "aw." not in outside_strings(under_rover.generate(instruction).text)
 
 
 def test_checking_the_best_token_first_writes_what_masking_every_token_writes():
@@ -132,4 +139,4 @@ def test_checking_the_best_token_first_writes_what_masking_every_token_writes():
                                             logits_processor=LogitsProcessorList([processor]))
     text = best_first["choices"][0]["message"]["content"]
     assert text == everywhere["choices"][0]["message"]["content"]
-    assert processor.masked_tokens > 0 and "aw." not in text
+    assert processor.masked_tokens > 0 and "aw." not in outside_strings(text)

@@ -311,4 +311,4 @@ def test_the_rover_profile_loads_its_shipped_model_and_refuses_a_drone_prompt():
     params["model.prompt_style"] = "compact"
     with pytest.raises(ValueError, match="rover-compact"):
         config.validate(params)
-    assert config.model_choice(config.load_params(None)).prompt_style == "compact"  # the drone's is unchanged
+    assert config.model_choice(config.load_params(None)).prompt_style == "moves"  # the drone's is unchanged
