@@ -4,8 +4,9 @@
 # built by config/recipe_compositional.yaml) continued on two SFT stages of the moves program style
 # (config/synth_moves.yaml, seeds 14 and 15: each body-frame or vertical move is one aw.move call,
 # under the "moves" prompt). Sized for this 2-core CPU: the moves programs are short, so a step of
-# 8 pairs takes 5-30 s, and each 144-step stage (1,146 of its 1,200 pairs fit in 512 tokens) is
-# 15-30 minutes, plus a minute of synthesis per stage and the export check.
+# 8 pairs takes 5-30 s (14 s on average), and each stage of about 145 steps (about 1,150 of its 1,200
+# pairs fit in 512 tokens) about 35 minutes, plus a third of a minute of synthesis per stage and
+# the export check.
 base: ""                  # the shipped GGUF base (models/default.yaml)
 prompt_style: moves
 stages:
