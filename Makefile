@@ -14,9 +14,9 @@ demo: setup
 test: setup
 	$(VENV)/bin/python -m pytest -q test
 
-# The shipped drone adapter from this commit's code: synthesis and two SFT stages of the moves
-# program style continuing models/ro-slm-smollm2-135m-compositional.lora.gguf, then export
-# (docs/recipe.md). Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
+# The shipped drone adapter from this commit's code: synthesis and three SFT stages of the moves
+# program style continuing models/ro-slm-smollm2-135m-compositional.lora.gguf, then the export of
+# the mean of the last two (docs/recipe.md). Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
 RECIPE_OUT ?= runs/moves
 model: setup
 	$(VENV)/bin/roslm recipe config/recipe_moves.yaml --out $(RECIPE_OUT)

@@ -129,3 +129,30 @@ def test_rover_wordings_say_only_what_the_plan_does():
                 seen["group"] += 1
                 assert form.split("/")[1] in ("sentences", "steps"), (form, text)
     assert all(seen.values()), seen
+
+
+def test_rover_clause_orders_say_when_each_step_happens():
+    """The ordering forms that say steps out of flight order: said last step first ("Before that,
+    ..."), the first step said last ("Before all that, ..."), or the first and last said before the
+    ones between; each is tagged "order", and its text puts the steps where the form says."""
+    steps = (Turn(to="north"), Drive("world", 3.0, 0.0), Turn(to="south"))
+    wording = rover.RoverWording(random.Random(2))
+    seen = set()
+    for _ in range(400):
+        text, form, tags = wording.instruction(RoverSpec("rover-sequence", "Low", steps))
+        order = form.split("/")[1]
+        at = {word: text.lower().index(word) for word in ("north", "east", "south")}
+        if order == "reversed":
+            assert at["south"] < at["east"] < at["north"], text
+        elif order == "before-all":
+            assert at["east"] < at["south"] < at["north"], text
+        elif order == "ends-first":
+            assert at["east"] > max(at["north"], at["south"]), text
+        else:
+            continue
+        assert tags == ["order"], (form, tags)
+        seen.add(order)
+    assert seen == {"reversed", "before-all", "ends-first"}
+    two = (Drive("body", 2.0, 0.0), Turn(by=90.0))
+    forms = {wording.instruction(RoverSpec("rover-sequence", "Low", two))[1].split("/")[1] for _ in range(300)}
+    assert {"before-you", "reversed", "but-first", "before-that", "after-you"} <= forms

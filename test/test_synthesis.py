@@ -390,6 +390,43 @@ def test_repetition_returns_retraces_and_references():
     assert both_styles(steps)[2] == [0, -3, 0, 0]  # "repeat the first move", at the new heading
 
 
+def test_turning_back_to_the_start_heading_facing_back_and_coming_straight_back():
+    from ro_slm_ros.synthesis.language import Composer
+    steps = (Turn(by=90), Move("body", "forward", 5), Turn(to=0.0, back="start"))
+    plan = expected_transitions(steps)
+    assert plan[-1] == [0, 0, 0, -90]
+    for moves in (False, True):  # the heading read first, not the plan's start heading 0
+        code = compile_program(steps, moves=moves)
+        assert code.startswith("import math\nyaw0 = aw.get_yaw()\n") and code.endswith("aw.set_yaw(yaw0)\n")
+        assert verify(code, plan).ok, code
+    with pytest.raises(ValueError):
+        compile_table(steps)
+    sampler = TaskSampler(SamplerConfig(), random.Random(0))
+    # facing back along the move just flown: a compass heading after a world move, a turn after a body move
+    assert sampler._face_back([Move("world", "right", 7)]) == Turn(to=270.0, back="came")  # went east: face west
+    assert sampler._face_back([Move("body", "left", 5)]) == Turn(by=90.0, back="came")  # the start is to the right
+    assert sampler._face_back([Move("body", "forward", 5)]) == Turn(by=180.0, back="came")
+    assert sampler._face_back([Move("body", "backward", 5)]) is None  # already facing it
+    assert sampler._face_back([Turn(to=90.0), Move("world", "left", 5)]) is None  # already facing east
+    steps = (Move("world", "forward", 6), Retrace((0,), everything=False, straight_back=True))
+    assert both_styles(steps) == [[6, 0, 0, 0], [-6, 0, 0, 0]]
+    composer = Composer(random.Random(1))
+    said = {composer.clause_of(step, (steps, 1))[0] for step in (steps[1],) for _ in range(40)}
+    assert "come straight back" in said and not any("the last" in text for text in said)
+
+
+def test_the_third_moves_stage_draws_each_return_kind_and_every_sample_verifies(tmp_path):
+    config = SynthConfig.load(ROOT / "config/synth_moves3.yaml", {"plans": 300})
+    stats = synthesize(config, tmp_path, seed=3)
+    assert stats["verification"]["failed"] == 0
+    forms = stats["templates"]["forms"]
+    assert all(forms.get(kind, 0) >= 3 for kind in ("retrace-one", "return-heading", "face-back")), forms
+    rows = read(tmp_path / "train.jsonl")
+    assert any("aw.set_yaw(yaw0)" in row["messages"][2]["content"] for row in rows)
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+
+
 def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_order():
     from ro_slm_ros.synthesis.language import Composer
     sampler = TaskSampler(SamplerConfig(composition_steps={8: 1.0}), random.Random(4))

@@ -671,6 +671,16 @@ class Composer(Realiser):
         return text, tid
 
     def c_turn(self, turn: Turn) -> tuple[str, str]:
+        if turn.back == "start":
+            return self._t([(f"hb{i}", t) for i, t in enumerate((
+                "turn back to the heading you started with", "face the way you were facing at the start",
+                "return to your original heading", "rotate back to the starting heading",
+                "yaw back to your initial heading", "point the nose where it pointed at the start"))])
+        if turn.back == "came":
+            return self._t([(f"fb{i}", t) for i, t in enumerate((
+                "face back the way you came", "turn to face where you came from",
+                "point the nose back along the path you just flew", "look back toward the point you left",
+                "turn round to face your previous position"))])
         if turn.to is not None:
             if turn.as_heading_number:
                 deg = f"{turn.to:g}"
@@ -838,6 +848,11 @@ class Composer(Realiser):
         return text, f"retpt.{rid}.{tid}"
 
     def c_retrace(self, retrace: Retrace) -> tuple[str, str]:
+        if retrace.straight_back:
+            text, tid = self._t(list(enumerate((
+                "come straight back", "fly straight back", "come back the same way", "undo that move",
+                "fly that move back again", "reverse that last leg"))))
+            return text, f"retr.back.{tid}"
         if retrace.everything:
             options = ["retrace your path", "go back the way you came", "come back the way you came",
                        "retrace your steps back to the start", "fly the same route back to the start, in reverse",
@@ -966,7 +981,7 @@ class Composer(Realiser):
             clauses.append(text)
             ids.append(tid)
         refers = any(isinstance(s, (Return, Retrace, Again)) or (isinstance(s, Repeat) and s.wording == "again")
-                     for s in spec.steps)
+                     or (isinstance(s, Turn) and s.back) for s in spec.steps)
         text, order, reordered = self._ordered(clauses, not refers)
         lead, end, wid = self.pick(WRAPPERS)
         if (lead or end) and ("." in text or text[:1].isdigit() or text.startswith("step ")):

@@ -30,6 +30,7 @@ from .tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return
                     TaskSpec, Turn, square_leg_headings)
 
 YAW = "yaw = math.radians(aw.get_yaw())"
+START_YAW = "yaw0"  # the heading read before the first step, for a turn back to it
 BODY_TARGET = ("aw.fly_to([x + forward * math.cos(yaw) - right * math.sin(yaw), "
                "y + forward * math.sin(yaw) + right * math.cos(yaw), z - up])")
 LEG_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "opposite": "math.degrees(math.atan2(dy, dx)) + 180",
@@ -191,6 +192,8 @@ def _square_lines(square: Square, previous: Square | None, moves: bool) -> list[
 
 
 def _turn_lines(turn: Turn) -> list[str]:
+    if turn.back == "start":
+        return [f"aw.set_yaw({START_YAW})"]
     if turn.to is not None:
         return [f"aw.set_yaw({_heading(turn.to)})"]
     return [f"aw.set_yaw({shifted('aw.get_yaw()', f'{abs(turn.by):g}', 1 if turn.by > 0 else -1)})"]
@@ -203,6 +206,8 @@ def describe(step: Step) -> str:
     if isinstance(step, Land):
         return "land"
     if isinstance(step, Turn):
+        if step.back == "start":
+            return "turn back to the start heading"
         if step.to is not None:
             return f"face heading {_heading(step.to)} degrees"
         return f"turn {abs(step.by):g} degrees {'clockwise' if step.by > 0 else 'counterclockwise'}"
@@ -278,6 +283,8 @@ def compile_program(steps: tuple[Step, ...], comments: bool = False, moves: bool
             previous_square = step
         return lines
 
+    if any(isinstance(s, Turn) and s.back == "start" for s in steps):
+        blocks.append([f"{START_YAW} = aw.get_yaw()"])
     if None in needed and not (steps and isinstance(steps[0], TakeOff)):
         blocks.append([f"{_point_name(None)} = aw.get_drone_position()"])
     for index, step in enumerate(steps):
@@ -318,6 +325,8 @@ def table_entries(steps: tuple[Step, ...]) -> list[str]:
             return [_entry("takeoff")]
         if isinstance(step, Land):
             return [_entry("land")]
+        if isinstance(step, Turn) and step.back == "start":
+            raise ValueError("the table style has no row for a turn back to the start heading")
         if isinstance(step, Turn):
             return [_entry("face", _heading(step.to))] if step.to is not None else [_entry("turn", f"{step.by:g}")]
         if isinstance(step, Move):

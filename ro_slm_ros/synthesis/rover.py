@@ -26,7 +26,7 @@ from .programs import Verification, verify
 COMPASS = {"east": 0.0, "north": 90.0, "west": 180.0, "south": -90.0,
            "north-east": 45.0, "north-west": 135.0, "south-west": -135.0, "south-east": -45.0}
 CARDINAL = ("east", "north", "west", "south")
-POLYGONS = {3: "triangle", 4: "square", 5: "pentagon", 6: "hexagon"}
+POLYGONS = {3: "triangle", 4: "square", 5: "pentagon", 6: "hexagon", 8: "octagon"}
 GEOFENCE_M = 8.0  # inside the default rover geofence (10 m), with a margin
 MAX_PATH_M = 60.0
 MAX_ACTIONS = 30
@@ -431,7 +431,7 @@ class RoverSampler:
         if kind == "rectangle":
             a, b = rng.sample([d for d in self.config.distances_m if d >= 1.0], 2)
             return Shape("rectangle", (a, b, a, b), sense, rng.random() < 0.35)
-        sides = {"square": 4, "triangle": 3, "polygon": rng.choice((5, 6))}[kind]
+        sides = {"square": 4, "triangle": 3, "polygon": rng.choice((5, 6, 8))}[kind]
         return Shape(POLYGONS[sides], (self.distance(),) * sides, sense, rng.random() < 0.35)
 
     def course(self, laps: bool = False) -> Course:
@@ -751,9 +751,13 @@ class RoverWording:
                  "dt1"),
                 (f"drive round {thing} with turns: {side} 90, forward {o}, {other} 90, forward {length}, "
                  f"{other} 90, forward {o}, then {side} 90 to face the way you were going", "dt2")))
+        # the obstacle's distance is said but is not a move of its own
+        near = self.number(rng.choice([d for d in (1.0, 1.5, 2.0) if d < detour.length]))
         return rng.choice((
             (f"there is {thing} ahead: go around it by sliding {o} {side}, driving {length} forward, then sliding "
              f"{o} back to the {other}", "d1"),
+            (f"pass {thing} sitting {near} ahead of you by sliding {o} {side}, driving {length} forward and sliding "
+             f"{o} {other}", "d4"),
             (f"get past {thing} in front: shift {o} to the {side}, drive {length} ahead, and shift {o} {other} again",
              "d2"),
             (f"avoid {thing} by stepping {o} {side}, going {length} forward and stepping {o} {other}", "d3")))
@@ -787,9 +791,13 @@ class RoverWording:
             return capitalise(texts[0]) + ".", f"single/{forms[0]}", tags
         orders = ["then", "first-finally", "sentences", "semicolons", "and-then"]
         if len(texts) == 2 and all(isinstance(s, (Drive, Turn)) for s in steps):
-            orders += ["but-first", "before-that", "after-you"]
+            orders += ["but-first", "before-that", "after-you", "before-you"]
+        elif len(texts) == 2 and not isinstance(steps[0], Repeat):
+            orders += ["but-first", "before-that"]
+        if len(texts) in (2, 3) and not isinstance(steps[0], Repeat):
+            orders.append("reversed")
         if len(texts) >= 3:
-            orders += ["steps", "last-move", "numbered"]
+            orders += ["steps", "last-move", "numbered", "before-all", "ends-first"]
         if any(isinstance(s, Repeat) and len(s.steps) > 1 for s in steps):
             orders = ["sentences", "steps"]  # a repeated group ends where its sentence ends
         order = rng.choice(orders)
@@ -811,6 +819,21 @@ class RoverWording:
             text, tags = capitalise(f"{texts[1]}, but before that, {texts[0]}") + ".", ["order"]
         elif order == "after-you":
             text, tags = f"After you {texts[0]}, {texts[1]}.", ["order"]
+        elif order == "before-you":
+            text, tags = f"Before you {texts[1]}, {texts[0]}.", ["order"]
+        elif order == "reversed":  # said last step first, each earlier one "before that"
+            text = " ".join([capitalise(texts[-1]) + "."] + [
+                f"{rng.choice(('Before that', 'Before doing that', 'Prior to that'))}, {t}." for t in texts[-2::-1]])
+            tags = ["order"]
+        elif order == "before-all":
+            opener = rng.choice(("Before all that", "But before any of that", "Prior to all of this"))
+            text, tags = capitalise(", then ".join(texts[1:])) + f". {opener}, {texts[0]}.", ["order"]
+        elif order == "ends-first":
+            middle = ", then ".join(texts[1:-1])
+            text, tags = rng.choice((
+                f"Begin with this: {texts[0]}. End with this: {texts[-1]}. Between the two, {middle}.",
+                f"The first thing to do is {texts[0]} and the last is {texts[-1]}; between them, {middle}.",
+                capitalise(texts[-1]) + f" at the very end. Before it, {texts[0]}, then {middle}.")), ["order"]
         elif order == "steps":
             text = " ".join(f"Step {i}: {t}." for i, t in enumerate(texts, start=1))
         elif order == "numbered":

@@ -37,10 +37,16 @@ class Land:
 
 @dataclass(frozen=True)
 class Turn:
-    """Relative turn (``by``, clockwise positive) or absolute heading (``to``)."""
+    """Relative turn (``by``, clockwise positive) or absolute heading (``to``).
+
+    ``back`` names a turn said by where it points rather than by its angle: "start" is back to the
+    heading at the start (``to`` 0, the plan's start heading; the program turns to the heading it
+    read first), "came" faces back along the move before it (the turn that does so, as ``by`` or
+    ``to``)."""
     by: float | None = None
     to: float | None = None
     as_heading_number: bool = False  # say "a heading of 90 degrees" instead of "east"
+    back: str = ""
 
 
 @dataclass(frozen=True)
@@ -206,6 +212,7 @@ class Retrace:
     negated, that is back to the point it started from; turns are not undone."""
     moves: tuple[int, ...]
     everything: bool = True  # the wording says "the way you came" (all moves) or "the last N moves"
+    straight_back: bool = False  # one move, said "come straight back" (the move before it undone)
 
 
 @dataclass(frozen=True)
@@ -588,6 +595,14 @@ class TaskSampler:
             return Return(rng.choice(candidates)) if candidates else None
         if kind == "retrace":
             return self._retrace(steps)
+        if kind == "retrace-one":
+            last = len(steps) - 1
+            return Retrace((last,), everything=False, straight_back=True) \
+                if steps and isinstance(steps[last], (Move, Offset)) else None
+        if kind == "return-heading":
+            return Turn(to=0.0, back="start") if abs(wrap_delta(self._yaw(steps))) > NOISELESS_EPSILON else None
+        if kind == "face-back":
+            return self._face_back(steps)
         if kind == "reference":
             candidates = [i for i, s in enumerate(steps) if isinstance(s, (Move, Offset))
                           or (isinstance(s, Turn) and s.by is not None)]
@@ -639,6 +654,20 @@ class TaskSampler:
             moves = moves[:self.rng.randint(1, len(moves))]
             everything = everything and len(moves) == len([s for s in steps if isinstance(s, (Move, Offset))])
         return Retrace(tuple(moves), everything)
+
+    def _face_back(self, steps: list[Step]) -> Turn | None:
+        """The turn that faces back along the horizontal move just flown: a compass heading after a
+        world move, a relative turn after a body move (none after a move backward, which already
+        faces that way)."""
+        move = steps[-1] if steps else None
+        if not isinstance(move, Move) or move.angle is not None or move.direction in ("up", "down", "backward"):
+            return None
+        if move.frame == "body":
+            return Turn(by={"forward": 180.0, "left": 90.0, "right": -90.0}[move.direction], back="came")
+        heading = wrap_heading(HEADINGS[move.direction] + 180)
+        if abs(wrap_delta(heading - self._yaw(steps))) < NOISELESS_EPSILON:
+            return None
+        return Turn(to=heading, back="came")
 
     @staticmethod
     def _position(steps) -> tuple[float, float, float]:
