@@ -357,8 +357,12 @@ def test_the_recipes_resolve():
     text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
     shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
-    assert shipped.prompt_style == "moves" and "moves2 -> export/model.lora.gguf" in recipe.describe(
-        config / "recipe_moves.yaml")
+    assert shipped.prompt_style == "moves" and "moves2 + moves3 -> export/model.lora.gguf" in recipe.describe(
+        config / "recipe_moves.yaml")  # the mean of the last two stages
+    rover = recipe.load_recipe(config / "recipe_rover.yaml")  # make model-rover
+    assert rover.profile == "rover" and "rover + rover2 -> export/model.lora.gguf" in recipe.describe(
+        config / "recipe_rover.yaml")
+    assert (config.parent / rover.stages[0]["set"]["init_adapter"]).is_file()
     compositional = recipe.load_recipe(config / "recipe_compositional.yaml")  # what the moves stages continue
     for start in (Path(shipped.stages[0]["set"]["init_adapter"]), Path(compositional.stages[0]["set"]["init_adapter"])):
         assert (config.parent / start).is_file() and start.suffix == ".gguf"
