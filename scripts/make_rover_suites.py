@@ -50,7 +50,7 @@ SUITES_DIR = ROOT / "suites"
 SUITES = ("rover_basic", "rover_advanced", "rover_dev")
 START = (0.0, 0.0, 0.0)  # x, y, yaw: ROVER_START
 DEV_CATEGORIES = ("single", "sequence", "repetition", "return", "order", "frames", "heading", "diagonal",
-                  "square", "shape", "detour")
+                  "square", "shape", "detour", "mission")
 SHAPE_CATEGORIES = {"square", "shape"}
 MIN_COMPONENT_M, MAX_COMPONENT_M = 0.5, 4.0  # each stated component of a move
 MIN_ODOM_COMPONENT_M = 0.3  # the larger odom component of every move is above this
@@ -446,6 +446,52 @@ dev("detour", "Go round the chair in front (left 1, forward 3, right 1) and then
     [L(1), F(3), R(1), HOME])
 dev("detour", "Get past the bin by turning: right 90, ahead 1 m, left 90, ahead 2 m, left 90, ahead 1 m, right 90.",
     [TR(90), F(1), TL(90), F(2), TL(90), F(1), TR(90)])
+
+# mission: reasoning-heavy jobs of many actions, where the legs, counts or distances must be worked out
+dev("mission", "Mow a 4 m by 3 m lawn in lanes one metre apart, turning to face along each lane: run 4 m east, "
+    "step 1 m north, run back west, and keep going until the far edge is done.",
+    poly(legs((EAST, 4), (NORTH, 1), (WEST, 4), (NORTH, 1), (EAST, 4), (NORTH, 1), (WEST, 4)), "travel"))
+dev("mission", "Patrol the yard: two laps of a 3 m square, anticlockwise from east, nose leading, and end up facing "
+    "east.", poly(ring(4, 3, EAST) * 2, "travel", final=EAST))
+dev("mission", "Visit three odom waypoints in straight lines: (2, 1), then (4, 3), then (1, 3). After the last one, "
+    "head directly home and turn to face north.",
+    [WORLD(2, 1), WORLD(2, 2), WORLD(-3, 0), HOME, FACE(NORTH)])
+dev("mission", "Drive an outward square spiral without turning: legs east, north, west, south and round again, "
+    "the first 1 m long and each one half a metre longer than the one before, six legs in all.",
+    poly(legs((EAST, 1), (NORTH, 1.5), (WEST, 2), (SOUTH, 2.5), (EAST, 3), (NORTH, 3.5))))
+dev("mission", "Drive forward 1.5 m, turn left 90, drive double that distance, turn left 90 again, cover the first "
+    "distance once more, and then return directly to your starting point.", [F(1.5), TL(90), F(3), TL(90), F(1.5), HOME])
+dev("mission", "Three inspection stops 2 m apart along your heading: after each 2 m, turn 90 left to look at the "
+    "shelf, then turn back right 90 before carrying on.", rep(3, F(2), TL(90), TR(90)))
+dev("mission", "Look around before you go: face north, then south, then west, then east again, and then slide 2 m "
+    "to the north-east in one diagonal.", [FACE(NORTH), FACE(SOUTH), FACE(WEST), FACE(EAST), BR(NE, 2)])
+dev("mission", "A figure-eight of two 2 m squares that share your start corner, heading held: the first one's legs "
+    "run east, north, west, then south; the other's run west, south, east, then north.",
+    poly(legs((EAST, 2), (NORTH, 2), (WEST, 2), (SOUTH, 2), (WEST, 2), (SOUTH, 2), (EAST, 2), (NORTH, 2))))
+dev("mission", "Sweep a 3 m by 2 m strip ahead of you in lanes half a metre apart, without turning: lanes run east "
+    "and west, shifting north between them, first lane east. When the strip is done, go straight home.",
+    [E(3), N(0.5), W(3), N(0.5), E(3), N(0.5), W(3), N(0.5), E(3), HOME])
+dev("mission", "Weave down the corridor with four diagonal slides, each 1 m ahead and 1.5 m sideways at once, "
+    "alternating left then right and starting left; then turn around and return directly to the start.",
+    [BODY(1, 1.5), BODY(1, -1.5), BODY(1, 1.5), BODY(1, -1.5), TR(180), HOME])
+dev("mission", "Drive 3 m north, 2 m east and 1 m south, face west, then retrace those three moves to the start, "
+    "newest first, and turn to face east again.", [N(3), E(2), S(1), FACE(WEST), RETRACE(3), FACE(EAST)])
+dev("mission", "Take the parcel to the bench: forward 3 m, then slide 2 m left to reach it and turn 90 left to face "
+    "it. Then turn back right 90 and come home the way you came, last move first.",
+    [F(3), L(2), TL(90), TR(90), RETRACE(2)])
+dev("mission", "Drive a 2 m triangle twice round with left turns, facing along every side, and finish pointing the "
+    "way you started.", poly(ring(3, 2, EAST) * 2, "travel") + [HOME_YAW])
+dev("mission", "Back out of the garage: reverse 3 m, spin round to face west, drive 4 m, then go around the planter "
+    "by driving north 2 m, east 2 m and south 2 m, and finally face back towards the garage, which is east.",
+    [B(3), TR(180), F(4), N(2), E(2), S(2), FACE(EAST)])
+dev("mission", "Guard duty: circle a 2 m square three times anticlockwise, starting east, always facing out of the "
+    "square.", poly(ring(4, 2, EAST) * 3, "outward"))
+dev("mission", "Cover a 4 m by 2 m bay in lanes a metre apart, first lane east, shifting north, nose along every "
+    "lane; when it is covered, make a beeline home and face north.",
+    poly(legs((EAST, 4), (NORTH, 1), (WEST, 4), (NORTH, 1), (EAST, 4)), "travel") + [HOME, FACE(NORTH)])
+dev("mission", "Inspection round of a 3 m square: drive it anticlockwise nose first, and at each corner, as you "
+    "arrive, look right 90 degrees and turn back before turning left for the next side.",
+    rep(4, F(3), TR(90), TL(90), TL(90)))
 
 
 # ---------------------------------------------------------------- output

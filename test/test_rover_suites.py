@@ -24,7 +24,7 @@ SUITES = ROOT / "suites"
 SCRIPT = ROOT / "scripts" / "make_rover_suites.py"
 NAMES = ("rover_basic", "rover_advanced", "rover_dev")
 CATEGORIES = ("single", "sequence", "repetition", "return", "order", "frames", "heading", "diagonal", "square",
-              "shape", "detour")
+              "shape", "detour", "mission")
 SHAPES = {"square", "shape"}
 IDS = {"rover_basic": re.compile(r"^rover_basic-(?P<number>\d{2})$"),
        "rover_advanced": re.compile(r"^rover_advanced-(?P<number>\d{2})$"),
