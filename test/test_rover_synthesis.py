@@ -3,6 +3,7 @@ agrees with hand-computed cases; the rows carry the rover's prompt; decontaminat
 rover suites."""
 import json
 import random
+from pathlib import Path
 
 import pytest
 
@@ -10,9 +11,11 @@ from ro_slm_ros.profiles import ROVER
 from ro_slm_ros.prompt import rover_compact_system_prompt
 from ro_slm_ros.rehearsal import rehearse
 from ro_slm_ros.synthesis import rover
-from ro_slm_ros.synthesis.rover import Course, Detour, Drive, Repeat, Return, RoverSpec, Shape, Turn, plan
+from ro_slm_ros.synthesis.rover import (Course, Detour, Drive, Inspect, Repeat, Return, RoverSpec, Scaled, Shape, Turn,
+                                        Waypoints, plan)
 from ro_slm_ros.synthesis.run import SynthConfig, dev_suite_paths, synthesize
 
+ROOT = Path(__file__).resolve().parent.parent
 FORMS = {"body", "body-diagonal", "world", "world-diagonal", "turn", "heading", "square", "rectangle", "polygon", "retrace", "face-back",
          "zigzag", "course-hold", "course-travel", "figure-8", "repetition", "return", "detour", "sequence", "order"}
 
@@ -156,3 +159,43 @@ def test_rover_clause_orders_say_when_each_step_happens():
     two = (Drive("body", 2.0, 0.0), Turn(by=90.0))
     forms = {wording.instruction(RoverSpec("rover-sequence", "Low", two))[1].split("/")[1] for _ in range(300)}
     assert {"before-you", "reversed", "but-first", "before-that", "after-you"} <= forms
+
+
+MISSION_FORMS = {"sweep", "spiral", "waypoints", "inspect", "scaled"}
+
+
+def test_rover_missions_appear_only_where_the_config_lists_them_and_every_one_verifies(tmp_path, rover_dataset):
+    """config/synth_rover2.yaml draws the mission kinds (lanes, spirals, waypoints, inspection stops,
+    a move given as a multiple of the one before); config/synth_rover.yaml, whose datasets the
+    shipped adapter was trained on, draws none of them."""
+    config = SynthConfig.load(ROOT / "config" / "synth_rover2.yaml", {"plans": 300})
+    stats = synthesize(config, tmp_path, seed=5)
+    assert stats["verification"]["failed"] == 0 and stats["verification"]["checked"] >= 300
+    assert MISSION_FORMS <= set(stats["templates"]["forms"]), MISSION_FORMS - set(stats["templates"]["forms"])
+    assert not MISSION_FORMS & set(rover_dataset[0]["templates"]["forms"])
+    rows = [json.loads(line) for line in (tmp_path / "train.jsonl").read_text().splitlines()]
+    missions = [row for row in rows if "x0 +" in row["messages"][2]["content"] or "that distance" in
+                row["messages"][1]["content"] or "lanes" in row["messages"][1]["content"]]
+    assert len(missions) >= 20
+    for row in missions:
+        flight = rehearse(row["messages"][2]["content"], profile=ROVER)
+        moved = [a for a in flight.call_transitions if any(abs(v) > 1e-6 for v in a)]
+        assert flight.error is None and len(moved) == len(row["meta"]["plan"]), row["messages"][1]["content"]
+        assert [v for a in moved for v in a] == pytest.approx([v for a in row["meta"]["plan"] for v in a], abs=1e-3)
+
+
+def test_rover_mission_geometry_by_hand():
+    # three lanes of 2 m east and west, shifting 1 m north, heading held: five world moves
+    sweep = Course("sweep", rover.course_legs([0, 90, 180, 90, 0], [2, 1, 2, 1, 2]), "hold")
+    assert plan((sweep,)) == [[2.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [-2.0, 0.0, 0.0, 0.0],
+                              [0.0, 1.0, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0]]
+    # waypoints are given from the start, so each move is the difference from the point before
+    assert plan((Drive("body", 1, 0), Waypoints(((2, 1), (4, 3))))) == [
+        [1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [2.0, 2.0, 0.0, 0.0]]
+    # an inspection stop turns to look and back; two stops are six actions
+    assert plan((Inspect(2, 1.5, -90),)) == [[1.5, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, -90.0], [0.0, 0.0, 0.0, 90.0]] * 2
+    # "back up 1 m, turn left 90, then drive forward double that distance": 2 m north
+    assert plan((Scaled(Drive("body", -1, 0), Turn(by=90), 2.0),)) == [
+        [-1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 90.0], [0.0, 2.0, 0.0, 0.0]]
+    # without a turn the multiple goes the same way: slide right 1.5 m, then half as far again
+    assert plan((Scaled(Drive("body", 0, -1.5), None, 0.5),))[-1] == [0.0, -0.75, 0.0, 0.0]

@@ -118,7 +118,37 @@ class Detour:
     turns: bool = False
 
 
-Step = Drive | Turn | Shape | Course | Repeat | Return | Retrace | FaceBack | Detour
+@dataclass(frozen=True)
+class Waypoints:
+    """Straight moves to points given in odom metres from the start (east, north), one after another."""
+    points: tuple[tuple[float, float], ...]
+
+
+@dataclass(frozen=True)
+class Inspect:
+    """``stops`` inspection stops ``spacing`` apart straight ahead: at each, turn ``by`` degrees to
+    look and turn back before going on."""
+    stops: int
+    spacing: float
+    by: float
+
+
+@dataclass(frozen=True)
+class Scaled:
+    """A body move, an optional turn, then a forward move (or, with no turn, the same move) whose
+    length the operator gives as a multiple of the first ("then drive double that distance")."""
+    first: Drive
+    turn: Turn | None
+    factor: float
+
+    @property
+    def second(self) -> Drive:
+        if self.turn is None:
+            return Drive("body", _r(self.first.a * self.factor), _r(self.first.b * self.factor))
+        return Drive("body", _r(max(abs(self.first.a), abs(self.first.b)) * self.factor), 0.0)
+
+
+Step = Drive | Turn | Shape | Course | Repeat | Return | Retrace | FaceBack | Detour | Waypoints | Inspect | Scaled
 # The course rules other than "hold": the heading each leg is driven at (from the leg's compass
 # heading and the course's sense) and the body move along the leg at that heading.
 COURSE_RULES = {"travel": (lambda h, s: h, lambda length, s: (length, 0.0)),
@@ -228,6 +258,19 @@ def plan(steps: tuple[Step, ...]) -> list[list[float]]:
                 move(-x, -y)
             if step.heading or not step.position:
                 turn(-yaw)
+        elif isinstance(step, Waypoints):
+            for px, py in step.points:
+                move(px - x, py - y)
+        elif isinstance(step, Inspect):
+            for _ in range(step.stops):
+                body(step.spacing, 0.0)
+                turn(step.by)
+                turn(-step.by)
+        elif isinstance(step, Scaled):
+            body(step.first.a, step.first.b)
+            if step.turn is not None:
+                turn(step.turn.by)
+            body(step.second.a, step.second.b)
     return actions
 
 
@@ -308,6 +351,13 @@ def _step_lines(step: Step) -> list[str]:
                 f"gv.move(0, {_num(-step.side * step.offset)})"]
     if isinstance(step, Repeat):
         return [f"for i in range({step.times}):"] + ["    " + line for s in step.steps for line in _step_lines(s)]
+    if isinstance(step, Waypoints):
+        return [f"gv.move_to({_offset('x0', px)}, {_offset('y0', py)})" for px, py in step.points]
+    if isinstance(step, Inspect):
+        return [f"for i in range({step.stops}):", f"    gv.move({_num(step.spacing)}, 0)",
+                f"    gv.turn({_num(step.by)})", f"    gv.turn({_num(-step.by)})"]
+    if isinstance(step, Scaled):
+        return _step_lines(step.first) + (_step_lines(step.turn) if step.turn else []) + _step_lines(step.second)
     if isinstance(step, Return):
         return (["gv.move_to(x0, y0)"] if step.position else []) + \
             (["gv.turn_to(yaw0)"] if step.heading or not step.position else [])
@@ -331,7 +381,7 @@ def _program_lines(steps: tuple[Step, ...]) -> list[str]:
 def compile_program(steps: tuple[Step, ...]) -> str:
     """The canonical rover program: the start pose read first where a return needs it, then one
     block per step (loops for shapes and repetitions)."""
-    lines = ["x0, y0, yaw0 = gv.get_pose()"] if any(isinstance(s, Return) for s in steps) else []
+    lines = ["x0, y0, yaw0 = gv.get_pose()"] if any(isinstance(s, (Return, Waypoints)) for s in steps) else []
     return "\n".join(lines + _program_lines(steps)) + "\n"
 
 
@@ -405,7 +455,70 @@ class RoverSampler:
         if kind == "return":
             roll = rng.random()
             return Return(heading=roll < 0.3) if roll < 0.85 else Return(position=False)
+        if kind == "sweep":
+            return self.sweep()
+        if kind == "spiral":
+            return self.spiral()
+        if kind == "waypoints":
+            return self.waypoints()
+        if kind == "inspect":
+            return Inspect(rng.choice((1, 2, 3, 3, 4)), rng.choice((1.0, 1.5, 2.0)),
+                           rng.choice((1, -1)) * rng.choice((90.0, 90.0, 45.0, 135.0)))
+        if kind == "scaled":
+            return self.scaled()
         raise ValueError(kind)
+
+    # mission kinds (drawn only where the config's ``kinds`` lists them): legs, counts or distances
+    # that the operator leaves to be worked out
+    def sweep(self) -> Course:
+        """Lawnmower lanes: ``lanes`` runs of one length, alternating direction, a shift between them."""
+        rng = self.rng
+        length, spacing, lanes = rng.choice((2.0, 3.0, 4.0)), rng.choice((0.5, 1.0, 1.0)), rng.choice((3, 4, 5))
+        first = rng.choice((0.0, 90.0, 180.0, -90.0))
+        sense = rng.choice((1, -1))  # the shift goes to the left (+1) or right of the first lane
+        shift = first + 90 * sense
+        legs: list[tuple[float, float]] = []
+        for lane in range(lanes):
+            if lane:
+                legs.append((shift, spacing))
+            legs.append((first if lane % 2 == 0 else first + 180, length))
+        headings, lengths = zip(*legs)
+        return Course("sweep", course_legs(list(headings), list(lengths)), rng.choice(("hold", "travel")), sense)
+
+    def spiral(self) -> Course:
+        """An outward square spiral: each leg ``step`` longer than the one before, turning one way."""
+        rng = self.rng
+        start, step = rng.choice((0.5, 1.0)), rng.choice((0.5, 0.5, 1.0))
+        count = rng.choice([n for n in (4, 5, 6, 7) if start + step * (n - 1) <= 4.0])
+        first = rng.choice((0.0, 90.0, 180.0, -90.0))
+        sense = rng.choice((1, -1))
+        headings = [first + sense * 90 * i for i in range(count)]
+        return Course("spiral", course_legs(headings, [start + step * i for i in range(count)]),
+                      rng.choice(("hold", "hold", "travel")), sense)
+
+    def waypoints(self) -> Waypoints:
+        """2-4 points within 4 m of the start, each at least a metre from the one before."""
+        rng = self.rng
+        grid = [v / 2 for v in range(-8, 9) if v]
+        points: list[tuple[float, float]] = []
+        last = (0.0, 0.0)
+        while len(points) < rng.choice((2, 3, 3, 4)):
+            point = (rng.choice(grid), rng.choice(grid))
+            if max(abs(point[0] - last[0]), abs(point[1] - last[1])) >= 1.0 and \
+                    all(abs(point[i] - last[i]) <= 4.0 for i in (0, 1)):
+                points.append(point)
+                last = point
+        return Waypoints(tuple(points))
+
+    def scaled(self) -> Scaled:
+        rng = self.rng
+        factor = rng.choice((2.0, 2.0, 0.5, 1.0, 3.0))
+        first = rng.choice([d for d in self.config.distances_m if 0.5 <= d * factor <= 4.0])
+        direction = rng.choice(("forward", "forward", "back", "left", "right"))
+        drive = Drive("body", *{"forward": (first, 0.0), "back": (-first, 0.0), "left": (0.0, first),
+                                "right": (0.0, -first)}[direction])
+        turn = Turn(by=rng.choice((1, -1)) * rng.choice((90.0, 90.0, 45.0, 180.0))) if rng.random() < 0.6 else None
+        return Scaled(drive, turn, factor)
 
     def undo(self, steps: list[Step]) -> Step | None:
         """A retrace of the body moves that end ``steps`` (no turn among them), or a face-back after
@@ -496,9 +609,9 @@ def _form_of(step: Step) -> str:
     if isinstance(step, Shape):
         return step.kind if step.kind in ("zigzag", "rectangle") else "polygon" if step.kind != "square" else "square"
     if isinstance(step, Course):
-        return f"course-{step.rule}" if step.name != "figure-8" else "figure-8"
+        return step.name if step.name in ("figure-8", "sweep", "spiral") else f"course-{step.rule}"
     return {Repeat: "repetition", Return: "return", Retrace: "retrace", FaceBack: "face-back",
-            Detour: "detour"}[type(step)]
+            Detour: "detour", Waypoints: "waypoints", Inspect: "inspect", Scaled: "scaled"}[type(step)]
 
 
 # ---------------------------------------------------------------- wording
@@ -649,8 +762,16 @@ class RoverWording:
             return text.format(a=self.angle(step.by)), form
         if isinstance(step, Shape):
             return self.shape(step)
+        if isinstance(step, Course) and step.name in ("sweep", "spiral"):
+            return self.sweep(step) if step.name == "sweep" else self.spiral(step)
         if isinstance(step, Course):
             return self.course(step)
+        if isinstance(step, Waypoints):
+            return self.waypoints(step)
+        if isinstance(step, Inspect):
+            return self.inspect(step)
+        if isinstance(step, Scaled):
+            return self.scaled(step)
         if isinstance(step, Detour):
             return self.detour(step)
         if isinstance(step, Return) and not step.position:
@@ -739,6 +860,103 @@ class RoverWording:
                                   (f"{verb} {name} {rule}, legs {directions}", "c")))
         return text, f"{form}{rule_form}{order}"
 
+    def _compass(self, heading: float) -> str:
+        return next(n for n, v in COMPASS.items() if abs(wrap_delta(v - heading)) < 1e-6)
+
+    def sweep(self, course: Course) -> tuple[str, str]:
+        rng = self.rng
+        first, length = course.legs[0]
+        lanes = (len(course.legs) + 1) // 2
+        spacing = course.legs[1][1]
+        run, back = self._compass(first), self._compass(first + 180)
+        shift = self._compass(course.legs[1][0])
+        size = self.number(spacing * (lanes - 1))
+        area = rng.choice(("lawn", "patch", "area", "strip", "floor", "field"))
+        verb = rng.choice(("mow", "sweep", "cover", "survey", "scan"))
+        rule, rule_form = rng.choice(COURSE_RULE_WORDS[course.rule])
+        lane_count = NUMBER_WORDS[lanes] if rng.random() < 0.5 else str(lanes)
+        return rng.choice((
+            (f"{verb} a {self.number(length)} by {size} {area} in lanes {self.number(spacing)} apart, {rule}: lanes run "
+             f"{run} and {back}, the first one {run}, shifting {shift} between them", "sw1"),
+            (f"{verb} the {area} lawnmower style, {rule}: run {self.number(length)} {run}, step {self.number(spacing)} "
+             f"{shift}, run back {back}, and keep going until {lane_count} lanes are done", "sw2"),
+            (f"{verb} {lane_count} lanes of {self.number(length)}, {self.number(spacing)} apart, {rule}, starting "
+             f"{run} and moving {shift} from lane to lane", "sw3"),
+            (f"{verb} a {size} wide {area} to the {shift} in {lane_count} back-and-forth passes of "
+             f"{self.number(length)}, the first pass {run}, {rule}", "sw4")))
+
+    def spiral(self, course: Course) -> tuple[str, str]:
+        rng = self.rng
+        lengths = [length for _, length in course.legs]
+        step = lengths[1] - lengths[0]
+        rule, rule_form = rng.choice(COURSE_RULE_WORDS[course.rule])
+        count = NUMBER_WORDS[len(lengths)] if rng.random() < 0.5 else str(len(lengths))
+        names = [self._compass(h) for h, _ in course.legs[:4]]
+        sense = ("anticlockwise" if rng.random() < 0.5 else "counter-clockwise") if course.sense > 0 else "clockwise"
+        grow = rng.choice((f"each leg {self.number(step)} longer than the one before",
+                           f"growing by {self.number(step)} every leg", f"adding {self.number(step)} to each leg"))
+        return rng.choice((
+            (f"drive an outward square spiral {rule}: legs {', '.join(names[:-1])}, {names[-1]} and round again, "
+             f"the first {self.number(lengths[0])} long and {grow}, {count} legs in all", "sp1"),
+            (f"do a square spiral outwards, {sense}, starting with {self.number(lengths[0])} {names[0]}, {grow}, "
+             f"{count} legs, {rule}", "sp2"),
+            (f"spiral out in {count} straight legs, {sense} from {names[0]}, {rule}: the first is "
+             f"{self.number(lengths[0])} and {grow}", "sp3")))
+
+    def waypoints(self, waypoints: Waypoints) -> tuple[str, str]:
+        rng = self.rng
+        form = rng.choice(("wp1", "wp2", "wp3"))
+        if form == "wp1":
+            points = ", then ".join(f"({_num(x)}, {_num(y)})" for x, y in waypoints.points)
+            return (f"visit the odom waypoints {points} in straight lines, coordinates in metres east and north of "
+                    f"where you start", form) if rng.random() < 0.5 else \
+                (f"drive in straight lines through the points {points}, given as (east, north) from the start", form)
+
+        def said(x: float, y: float) -> str:
+            parts = [f"{self.number(abs(x))} {'east' if x > 0 else 'west'}",
+                     f"{self.number(abs(y))} {'north' if y > 0 else 'south'}"]
+            return " and ".join(parts if rng.random() < 0.6 else parts[::-1])
+        places = [said(x, y) for x, y in waypoints.points]
+        if form == "wp2":
+            return "drive straight to the point " + ", then to the point ".join(f"{p} of the start" for p in places), form
+        return "go to the spot " + places[0] + " of your starting point, then " + \
+            ", then ".join(f"to {p} of it" for p in places[1:]), form
+
+    def inspect(self, inspect: Inspect) -> tuple[str, str]:
+        rng = self.rng
+        side = "left" if inspect.by > 0 else "right"
+        other = "right" if inspect.by > 0 else "left"
+        thing = rng.choice(("the shelf", "the rack", "the gauge", "the wall", "the bay", "it"))
+        a, d = self.angle(inspect.by), self.number(inspect.spacing)
+        if inspect.stops == 1:
+            return rng.choice(((f"drive {d} forward, turn {side} {a} to look at {thing}, then turn back {other} {a}",
+                                "in1"),
+                               (f"advance {d}, then look {side} ({a}) and turn back to where you were facing", "in2")))
+        stops = NUMBER_WORDS[inspect.stops].capitalize() if rng.random() < 0.5 else str(inspect.stops)
+        return rng.choice((
+            (f"{stops} inspection stops {d} apart along your heading: after each {d}, turn {a} {side} to look at "
+             f"{thing}, then turn back {other} {a} before carrying on", "in3"),
+            (f"make {stops.lower()} stops, driving {d} forward to each; at every stop turn {side} {a}, then back "
+             f"{other} {a}", "in4"),
+            (f"inspect {stops.lower()} points spaced {d} straight ahead, glancing {side} by {a} and turning back at "
+             "each one", "in5")))
+
+    def scaled(self, scaled: Scaled) -> tuple[str, str]:
+        rng = self.rng
+        first, first_form = self.clause(scaled.first)
+        how = {2.0: ("double that distance", "twice as far"), 0.5: ("half that distance", "half as far"),
+               1.0: ("the same distance again", "the same distance"), 3.0: ("three times as far", "triple that distance")}
+        amount = rng.choice(how[scaled.factor])
+        if scaled.turn is None:
+            verb = "again" if scaled.factor == 1.0 else "the same way"
+            return rng.choice(((f"{first}, then go {amount} {verb}" if scaled.factor != 1.0 else f"{first}, then "
+                                f"{amount} in the same direction", f"sc1[{first_form}]"),
+                               (f"{first} and follow it with {amount} in the same direction",
+                                f"sc2[{first_form}]")))
+        turn, turn_form = self.clause(scaled.turn)
+        return rng.choice(((f"{first}, {turn}, then drive forward {amount}", f"sc3[{first_form}&{turn_form}]"),
+                           (f"{first}; {turn} and go {amount} straight ahead", f"sc4[{first_form}&{turn_form}]")))
+
     def detour(self, detour: Detour) -> tuple[str, str]:
         rng = self.rng
         side, other = ("left", "right") if detour.side > 0 else ("right", "left")
@@ -798,7 +1016,7 @@ class RoverWording:
             orders.append("reversed")
         if len(texts) >= 3:
             orders += ["steps", "last-move", "numbered", "before-all", "ends-first"]
-        if any(isinstance(s, Repeat) and len(s.steps) > 1 for s in steps):
+        if any(isinstance(s, Repeat) and len(s.steps) > 1 or isinstance(s, (Scaled, Inspect)) for s in steps):
             orders = ["sentences", "steps"]  # a repeated group ends where its sentence ends
         order = rng.choice(orders)
         if order == "then":
