@@ -1,27 +1,27 @@
 # roslm recipe config/recipe_rover.yaml --out runs/rover   (make model-rover)
 #
-# The shipped rover adapter: two SFT stages on rover pairs (config/synth_rover.yaml, seeds 24 and
-# 25), the first continuing the previous shipped rover adapter, v4 (config/start_adapter/ro-slm-smollm2-135m-rover-v4.lora.gguf:
-# 1,200 pairs of seed 23 on v3, which goes back through v2 to the drone adapter; its training
-# summary is beside it), imported into PEFT, the second continuing the first; the export is the
-# exact mean of the two.
-# Rover programs are short (a few gv calls), so a step of 8 pairs is quicker than the drone's.
+# The shipped rover adapter: two SFT stages on the mission mix (config/synth_rover2.yaml, seeds 26
+# and 27), the first continuing the mean of the rover stages v5 and v6 (config/recipe_rover_mean56.yaml's
+# export, copied to config/start_adapter/ro-slm-smollm2-135m-rover-mean56.lora.gguf with its training
+# summary; rank 64, the two rank-32 adapters side by side), the second continuing the first; the
+# second stage's adapter is exported. Chosen on the rover dev suite (docs/results.md, "The rover adapter").
 base: ""                  # the shipped GGUF base (models/default.yaml)
 prompt_style: rover-compact
 profile: rover
 stages:
-  - name: rover
-    synth: {config: config/synth_rover.yaml, seed: 24}
+  - name: rover7
+    synth: {config: config/synth_rover2.yaml, seed: 26}
     train: config/train_sft.yaml
-    set: {init_adapter: config/start_adapter/ro-slm-smollm2-135m-rover-v4.lora.gguf, max_train_examples: 1200,
+    set: {init_adapter: config/start_adapter/ro-slm-smollm2-135m-rover-mean56.lora.gguf, max_train_examples: 1200,
           batch_size: 8, learning_rate: 0.0005, warmup_steps: 6, val_examples: 48, checkpoint_every: 15,
-          keep_checkpoints: 3, seed: 24}
-  - name: rover2
-    synth: {config: config/synth_rover.yaml, seed: 25}
+          keep_checkpoints: 3, seed: 26}
+  - name: rover8
+    synth: {config: config/synth_rover2.yaml, seed: 27}
     train: config/train_sft.yaml
-    init_from: rover
+    init_from: rover7
     set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 6, val_examples: 48,
-          checkpoint_every: 15, keep_checkpoints: 3, seed: 25}
+          checkpoint_every: 15, keep_checkpoints: 3, seed: 27}
 export:
-  adapters: [rover, rover2]   # their exact mean: chosen on the rover dev suite
+  adapters: [rover8]   # chosen over rover7 and the mean of the two on the rover dev suite
+  rank: 32             # re-factored from 64 to the size of the earlier rover adapters (docs/results.md)
   out: model.lora.gguf

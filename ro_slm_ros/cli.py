@@ -230,6 +230,16 @@ def export(args: argparse.Namespace) -> int:
             return 2
         sources = {"adapters": [str(path) for path in args.adapter], "weights": weights}
         print(f"wrote {adapter}: the mean of {len(args.adapter)} adapters")
+    if args.rank:
+        from .training.export import CACHE, truncate_adapter
+
+        try:
+            adapter = truncate_adapter(adapter, args.rank, CACHE / "export" / args.out.stem / "truncated")
+        except ValueError as error:
+            print(f"error: {error}", file=sys.stderr)
+            return 2
+        sources = dict(sources or {"adapters": [str(path) for path in args.adapter]}, rank=args.rank)
+        print(f"wrote {adapter}: re-factored to rank {args.rank}")
     report = run_export(adapter, args.base, args.out, args.merge, instructions, prompt_style, sources,
                         profile=profile)
     for key in ("check_adapter", "check_merged"):
@@ -313,6 +323,8 @@ def build_parser() -> argparse.ArgumentParser:
     export_cmd.add_argument("--adapter", type=Path, action="append", required=True,
                             help="PEFT adapter directory; given more than once, their mean is exported")
     export_cmd.add_argument("--weights", type=float, nargs="+", help="one weight per --adapter (default: equal)")
+    export_cmd.add_argument("--rank", type=int, default=0,
+                            help="re-factor the exported change to this rank by truncated SVD (default: keep it)")
     export_cmd.add_argument("--out", type=Path, required=True, help="GGUF adapter file to write")
     export_cmd.add_argument("--base", default="", help="base GGUF (default: the shipped base)")
     export_cmd.add_argument("--merge", choices=("f16", "q8_0", "q4_k_m"),

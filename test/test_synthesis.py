@@ -427,6 +427,33 @@ def test_the_third_moves_stage_draws_each_return_kind_and_every_sample_verifies(
         assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
 
 
+def test_the_fifth_moves_stage_draws_every_repeated_group_and_words_groups_with_their_scope(tmp_path):
+    """config/synth_moves5.yaml draws repeated groups of a move then a turn, two or three moves and
+    a turn then a move; a group of several steps is said only where its scope is clear ("repeat
+    twice: A and then B", "A and then B; fly the pair twice in all"), never "A and then B twice"."""
+    config = SynthConfig.load(ROOT / "config/synth_moves5.yaml", {"plans": 300})
+    stats = synthesize(config, tmp_path, seed=4)
+    assert stats["verification"]["failed"] == 0
+    sampler = TaskSampler(config.sampler, random.Random(4))
+    shapes = set()
+    for _ in range(400):
+        group = sampler._repeat()
+        assert group.scoped
+        shapes.add(tuple("turn" if isinstance(step, Turn) else "move" for step in group.body))
+    assert shapes == {("move",), ("turn", "move"), ("move", "turn"), ("move", "move"), ("move", "move", "move")}
+    from ro_slm_ros.synthesis.language import Composer
+    composer = Composer(random.Random(1))
+    pair = Repeat((Move("body", "forward", 5), Turn(by=90)), 3)
+    said = {composer.c_repeat(Repeat(pair.body, 3, scoped=True), None)[0] for _ in range(200)}
+    assert said and all(text.startswith(("repeat ", "do the following ", "three times", "3 times", "thrice"))
+                        or "; fly the pair " in text for text in said), said
+    unscoped = {composer.c_repeat(pair, None)[0] for _ in range(200)}
+    assert any(text.endswith(("three times", "3 times", "thrice")) and ";" not in text for text in unscoped)
+    rows = read(tmp_path / "train.jsonl")
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+
+
 def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_order():
     from ro_slm_ros.synthesis.language import Composer
     sampler = TaskSampler(SamplerConfig(composition_steps={8: 1.0}), random.Random(4))

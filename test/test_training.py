@@ -253,6 +253,39 @@ def test_the_mean_of_adapters_changes_the_model_by_the_mean_of_their_changes(tin
         average_adapters([first, other_scale], [1.0, 1.0], tmp_path / "refused")
 
 
+def test_a_mean_truncated_to_the_rank_of_its_parts_changes_the_model_as_the_mean_does(tiny_sft, tmp_path):
+    """Two adapters whose changes share their row and column spaces (the second is the first with
+    every B doubled) have a rank-4 mean stored at rank 8; truncated to rank 4 it keeps the change,
+    and to rank 1 it does not."""
+    import torch
+    from safetensors.torch import load_file, save_file
+
+    from ro_slm_ros.training.export import average_adapters, truncate_adapter
+
+    first = tiny_sft[0] / "adapter"
+    double = tmp_path / "double"
+    double.mkdir()
+    shutil.copy(first / "adapter_config.json", double)
+    save_file({n: 2 * t if ".lora_B." in n else t for n, t in load_file(first / "adapter_model.safetensors").items()},
+              double / "adapter_model.safetensors")
+    mean = average_adapters([first, double], [1.0, 1.0], tmp_path / "mean")
+
+    def changes(adapter):
+        tensors = load_file(adapter / "adapter_model.safetensors")
+        config = json.loads((adapter / "adapter_config.json").read_text())
+        return {n: config["lora_alpha"] / config["r"] * tensors[n.replace(".lora_A.", ".lora_B.")].double()
+                @ tensors[n].double() for n in tensors if ".lora_A." in n}
+
+    exact = changes(mean)
+    kept = truncate_adapter(mean, 4, tmp_path / "rank4")
+    assert json.loads((kept / "adapter_config.json").read_text())["r"] == 4
+    assert all(torch.allclose(exact[n], change, atol=1e-6) for n, change in changes(kept).items())
+    cut = changes(truncate_adapter(mean, 1, tmp_path / "rank1"))
+    assert not all(torch.allclose(exact[n], change, atol=1e-6) for n, change in cut.items())
+    with pytest.raises(ValueError, match="rank"):
+        truncate_adapter(mean, 9, tmp_path / "refused")
+
+
 def test_grpo_runs_from_the_sft_adapter_with_the_execution_reward(tiny, tiny_sft):
     from ro_slm_ros.training.grpo import GRPOConfig, train
 
@@ -357,14 +390,20 @@ def test_the_recipes_resolve():
     text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
     shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
-    assert shipped.prompt_style == "moves" and "moves2 + moves3 -> export/model.lora.gguf" in recipe.describe(
-        config / "recipe_moves.yaml")  # the mean of the last two stages
+    assert shipped.prompt_style == "moves" and "moves4 + moves5 -> export/model.lora.gguf" in recipe.describe(
+        config / "recipe_moves.yaml")  # the mean of its two stages
+    mean23 = recipe.load_recipe(config / "recipe_moves_mean23.yaml")  # what made its start adapter
+    assert "moves2 + moves3 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean23.yaml")
     rover = recipe.load_recipe(config / "recipe_rover.yaml")  # make model-rover
-    assert rover.profile == "rover" and "rover + rover2 -> export/model.lora.gguf" in recipe.describe(
+    assert rover.profile == "rover" and "rover8 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_rover.yaml")
     assert (config.parent / rover.stages[0]["set"]["init_adapter"]).is_file()
+    start = recipe.load_recipe(config / "recipe_rover_mean56.yaml")  # what made the rover recipe's start adapter
+    assert "rover + rover2 -> export/model.lora.gguf" in recipe.describe(config / "recipe_rover_mean56.yaml")
+    assert (config.parent / start.stages[0]["set"]["init_adapter"]).is_file()
     compositional = recipe.load_recipe(config / "recipe_compositional.yaml")  # what the moves stages continue
-    for start in (Path(shipped.stages[0]["set"]["init_adapter"]), Path(compositional.stages[0]["set"]["init_adapter"])):
+    for start in (Path(shipped.stages[0]["set"]["init_adapter"]), Path(mean23.stages[0]["set"]["init_adapter"]),
+                  Path(compositional.stages[0]["set"]["init_adapter"])):
         assert (config.parent / start).is_file() and start.suffix == ".gguf"
     assert "export:" in recipe.describe(config / "recipe_compositional.yaml")
     assert "table -> export/model.lora.gguf" in recipe.describe(config / "recipe_table.yaml")

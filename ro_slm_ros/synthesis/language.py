@@ -787,9 +787,23 @@ class Composer(Realiser):
 
     def c_repeat(self, repeat: Repeat, previous: Step | None) -> tuple[str, str]:
         inner = [self.clause_of(s, None) for s in repeat.body]
-        body = inner[0][0] if len(inner) == 1 else f"{inner[0][0]} and then {inner[1][0]}"
+        texts = [text for text, _ in inner]
+        body = texts[0] if len(texts) == 1 else ", ".join(texts[:-1]) + f" and then {texts[-1]}"
         ids = "+".join(tid for _, tid in inner)
         n = repeat.times
+        if repeat.scoped and len(inner) > 1:
+            group = "the pair" if len(inner) == 2 else "those three steps"
+            t = self.times_word(n)
+            if repeat.wording == "again":
+                more = n - 1
+                options = [f"{body}; then do {group} again", f"{body}; then repeat {group} once"] if more == 1 else \
+                    [f"{body}; then repeat {group} {self.number(more)} more times",
+                     f"{body}; then do {group} again, {self.times_word(more)} more"]
+            else:
+                options = [f"repeat {t}: {body}", f"do the following {t}: {body}", f"{t} in a row: {body}",
+                           f"{body}; fly {group} {t} in all", f"{t} over: {body}"]
+            text, tid = self._t(list(enumerate(options)))
+            return text, f"rep.{repeat.wording}.s{tid}({ids})"
         if repeat.wording == "again":
             more = n - 1
             options = [f"{body}, then do it again", f"{body}, and then again", f"{body}, then once more",
@@ -804,6 +818,8 @@ class Composer(Realiser):
                        f"do the following {t}: {body}", f"{body}, and do that {t} in total"]
             if len(inner) == 2:
                 options.append(f"{body}; repeat the pair {t}")
+            elif len(inner) == 3:
+                options.append(f"{body}; repeat those three steps {t}")
         text, tid = self._t(list(enumerate(options)))
         return text, f"rep.{repeat.wording}.{tid}({ids})"
 

@@ -193,10 +193,13 @@ class Shape:
 
 @dataclass(frozen=True)
 class Repeat:
-    """``body`` (one or two steps) flown ``times`` times; ``wording`` "times", "twice" or "again"."""
+    """``body`` (one to three steps) flown ``times`` times; ``wording`` "times", "twice" or "again".
+    ``scoped``: a group of several steps is worded only in forms whose scope is clear ("do this
+    twice: ...", "...; repeat the pair twice"), never as "A and then B twice"."""
     body: tuple
     times: int
     wording: str = "times"
+    scoped: bool = False
 
 
 @dataclass(frozen=True)
@@ -382,6 +385,10 @@ class SamplerConfig:
     zigzag_angles_deg: tuple[int, ...] = (30, 45, 60)
     polygon_sides: tuple[int, ...] = (5, 6, 8)
     repeat_times: tuple[int, ...] = (2, 3, 4)
+    # the repeated group's parts, by weight: "move", "turn-move", "move-turn", "move-move",
+    # "move-move-move"; empty draws the groups drawn before these were configurable (mostly one move
+    # or a turn then a move)
+    repeat_bodies: dict[str, float] = field(default_factory=dict)
 
 
 COMPLEXITY = {"square": "Low", "square-heading": "Medium", "square-repeat": "Medium",
@@ -630,14 +637,20 @@ class TaskSampler:
 
     def _repeat(self) -> Repeat:
         rng = self.rng
-        body: list[Step] = [self._composition_step(rng.choice(("body", "world", "vertical", "diagonal-2-axis")), [])]
-        if rng.random() < 0.35:
-            body.insert(0, self._composition_step("turn", []))
-        elif rng.random() < 0.15:
-            body.append(self._composition_step(rng.choice(("body", "world", "vertical")), []))
+        if self.config.repeat_bodies:
+            parts = self._weighted(self.config.repeat_bodies).split("-")
+            body = [self._composition_step("turn" if part == "turn" else rng.choice(
+                ("body", "world", "vertical", "diagonal-2-axis") if index == 0 else ("body", "world", "vertical")), [])
+                for index, part in enumerate(parts)]
+        else:
+            body = [self._composition_step(rng.choice(("body", "world", "vertical", "diagonal-2-axis")), [])]
+            if rng.random() < 0.35:
+                body.insert(0, self._composition_step("turn", []))
+            elif rng.random() < 0.15:
+                body.append(self._composition_step(rng.choice(("body", "world", "vertical")), []))
         times = rng.choice(self.config.repeat_times)
         wording = rng.choice(("times", "twice", "again")) if times == 2 else rng.choice(("times", "times", "again"))
-        return Repeat(tuple(body), times, wording)
+        return Repeat(tuple(body), times, wording, scoped=bool(self.config.repeat_bodies))
 
     def _retrace(self, steps: list[Step]) -> Retrace | None:
         """The newest run of plain moves (turns may sit among them) flown back, newest first."""

@@ -90,6 +90,41 @@ def average_adapters(adapters: list[Path], weights: list[float], out: Path) -> P
     return out
 
 
+def truncate_adapter(adapter: Path, rank: int, out: Path) -> Path:
+    """The adapter re-factored to ``rank``: each module's change ``alpha / r * B @ A`` replaced by its
+    best rank-``rank`` approximation (truncated SVD), at the same scale ``alpha / r``.
+
+    A mean of adapters has the summed rank (``average_adapters``); this brings its file back to the
+    size of one without retraining. The SVD runs on the small ``r x r`` core of QR factors of ``B``
+    and ``A^T``, so it costs little even for wide modules.
+    """
+    import torch
+    from safetensors.torch import load_file, save_file
+
+    config = json.loads((adapter / "adapter_config.json").read_text())
+    if not 0 < rank <= config["r"]:
+        raise ValueError(f"rank {rank} must be between 1 and the adapter's rank {config['r']}")
+    tensors = load_file(adapter / "adapter_model.safetensors")
+    truncated = {}
+    for name_a in [name for name in tensors if ".lora_A." in name]:
+        name_b = name_a.replace(".lora_A.", ".lora_B.")
+        a, b = tensors[name_a].double(), tensors[name_b].double()  # (r, in), (out, r)
+        q_b, r_b = torch.linalg.qr(b)
+        q_a, r_a = torch.linalg.qr(a.T)
+        u, singular, vh = torch.linalg.svd(r_b @ r_a.T)
+        root = singular[:rank].sqrt()
+        truncated[name_b] = (q_b @ u[:, :rank] * root).to(tensors[name_b].dtype).contiguous()
+        truncated[name_a] = (root[:, None] * vh[:rank] @ q_a.T).to(tensors[name_a].dtype).contiguous()
+    if len(truncated) != len(tensors):
+        raise ValueError("not a LoRA adapter: every lora_A needs its lora_B and nothing else")
+    alpha = config["lora_alpha"] / config["r"] * rank
+    config = dict(config, r=rank, lora_alpha=int(alpha) if float(alpha).is_integer() else alpha)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "adapter_config.json").write_text(json.dumps(config, indent=2) + "\n")
+    save_file(truncated, out / "adapter_model.safetensors")
+    return out
+
+
 def export_adapter(adapter_dir: Path, base: str, outfile: Path) -> Path:
     base_dir = hf_base_dir(base)
     outfile.parent.mkdir(parents=True, exist_ok=True)

@@ -64,6 +64,7 @@ class Stage:
 class ExportStep:
     adapters: list[str] = setting([], "stages whose adapters are exported (several: their exact mean)")
     weights: list[float] = setting([], "one weight per adapter (empty: equal)")
+    rank: int = setting(0, "re-factor the exported change to this rank by truncated SVD (0: keep the rank)")
     merge: str = setting("", "also write a merged GGUF of this type: f16, q8_0 or q4_k_m (empty: none)")
     out: str = setting("model.lora.gguf", "file name under OUT/export")
 
@@ -299,7 +300,7 @@ def train_stage(kind: str, config, callbacks: list | None) -> None:
 
 def export_once(plan: Plan, log: Log) -> dict:
     from ..cli import EXPORT_CHECK_INSTRUCTIONS
-    from .export import average_adapters, export
+    from .export import average_adapters, export, truncate_adapter
 
     step, out = plan.export, plan.out / "export"
     target = out / step.out
@@ -319,6 +320,9 @@ def export_once(plan: Plan, log: Log) -> dict:
     if len(adapters) > 1:
         adapter = average_adapters(adapters, weights, out / "mean_adapter")
         sources = {"adapters": [str(a) for a in adapters], "weights": weights}
+    if step.rank:
+        adapter = truncate_adapter(adapter, step.rank, out / "truncated_adapter")
+        sources = dict(sources or {"adapters": [str(a) for a in adapters]}, rank=step.rank)
     report = export(adapter, plan.recipe.base, target, step.merge or None,
                     list(EXPORT_CHECK_INSTRUCTIONS[plan.recipe.profile]), plan.recipe.prompt_style, sources,
                     profile=PROFILES[plan.recipe.profile])
