@@ -843,12 +843,12 @@ class RoverWording:
         name, form = rng.choice(names[course.name])
         headings = [h for h, _ in course.legs]
         if all(h % 45 == 0 for h in headings):
-            words = [next(n for n, v in COMPASS.items() if abs(wrap_delta(v - h)) < 1e-6) for h in headings]
+            words = [_compass_name(h) for h in headings]
             if course.name == "figure-8":
                 directions = f"first {', '.join(words[:3])} and {words[3]}, then {', '.join(words[4:7])} and {words[7]}"
             else:
                 directions = ", ".join(words[:-1]) + " and " + words[-1]
-        first = next(n for n, v in COMPASS.items() if abs(wrap_delta(v - headings[0])) < 1e-6)
+        first = _compass_name(headings[0])
         sense = rng.choice(("counter-clockwise", "anticlockwise")) if course.sense > 0 else "clockwise"
         if not all(h % 45 == 0 for h in headings) or (course.name not in ("zigzag", "figure-8") and rng.random() < 0.4):
             directions = rng.choice((f"{sense}, the first side going {first}", f"{sense}, starting {first}ward",
@@ -860,20 +860,17 @@ class RoverWording:
                                   (f"{verb} {name} {rule}, legs {directions}", "c")))
         return text, f"{form}{rule_form}{order}"
 
-    def _compass(self, heading: float) -> str:
-        return next(n for n, v in COMPASS.items() if abs(wrap_delta(v - heading)) < 1e-6)
-
     def sweep(self, course: Course) -> tuple[str, str]:
         rng = self.rng
         first, length = course.legs[0]
         lanes = (len(course.legs) + 1) // 2
         spacing = course.legs[1][1]
-        run, back = self._compass(first), self._compass(first + 180)
-        shift = self._compass(course.legs[1][0])
+        run, back = _compass_name(first), _compass_name(first + 180)
+        shift = _compass_name(course.legs[1][0])
         size = self.number(spacing * (lanes - 1))
         area = rng.choice(("lawn", "patch", "area", "strip", "floor", "field"))
         verb = rng.choice(("mow", "sweep", "cover", "survey", "scan"))
-        rule, rule_form = rng.choice(COURSE_RULE_WORDS[course.rule])
+        rule, _ = rng.choice(COURSE_RULE_WORDS[course.rule])
         lane_count = NUMBER_WORDS[lanes] if rng.random() < 0.5 else str(lanes)
         return rng.choice((
             (f"{verb} a {self.number(length)} by {size} {area} in lanes {self.number(spacing)} apart, {rule}: lanes run "
@@ -889,9 +886,9 @@ class RoverWording:
         rng = self.rng
         lengths = [length for _, length in course.legs]
         step = lengths[1] - lengths[0]
-        rule, rule_form = rng.choice(COURSE_RULE_WORDS[course.rule])
+        rule, _ = rng.choice(COURSE_RULE_WORDS[course.rule])
         count = NUMBER_WORDS[len(lengths)] if rng.random() < 0.5 else str(len(lengths))
-        names = [self._compass(h) for h, _ in course.legs[:4]]
+        names = [_compass_name(h) for h, _ in course.legs[:4]]
         sense = ("anticlockwise" if rng.random() < 0.5 else "counter-clockwise") if course.sense > 0 else "clockwise"
         grow = rng.choice((f"each leg {self.number(step)} longer than the one before",
                            f"growing by {self.number(step)} every leg", f"adding {self.number(step)} to each leg"))
@@ -1070,6 +1067,11 @@ class RoverWording:
         if opener and not opener.endswith(". "):
             text = text[0].lower() + text[1:] if not text.startswith("After") else text
         return opener + text + closer, f"scenario/{form}", tags
+
+
+def _compass_name(heading: float) -> str:
+    """The compass point (east, north-east, ...) a heading in degrees points to."""
+    return next(n for n, v in COMPASS.items() if abs(wrap_delta(v - heading)) < 1e-6)
 
 
 def _slide_directions(shape: Shape) -> str:
