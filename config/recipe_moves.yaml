@@ -1,28 +1,54 @@
 # roslm recipe config/recipe_moves.yaml --out runs/moves   (make model)
 #
-# The shipped drone adapter: the mean of the second and third moves stages (config/recipe_moves_mean23.yaml's
-# export, shipped before it, copied to config/start_adapter/ro-slm-smollm2-135m-moves-mean23.lora.gguf
-# with its training summary; rank 64, the two rank-32 adapters side by side) continued on 1,200
-# pairs of config/synth_moves4.yaml (seed 17: the third stage's mix with more repetitions and fewer
-# shapes), then on 1,200 pairs of config/synth_moves5.yaml (seed 18: repeated groups of every
-# shape, worded with their scope), both under the "moves" prompt; the export is the exact mean of
-# the two (rank 128). About 13 minutes a stage on this 2-core CPU.
+# The shipped drone adapter: the adapter shipped before it (the mean of the fourth and fifth moves
+# stages at rank 32, rebuilt by config/recipe_moves_mean45.yaml and copied to
+# config/start_adapter/ro-slm-smollm2-135m-moves-mean45.lora.gguf with its training summary)
+# continued on six stages of 1,200 fresh pairs each, under the "moves" prompt: two of
+# config/synth_moves5.yaml's mix (seeds 19, 20), two of config/synth_moves6.yaml (the terse register
+# added; seeds 21, 22) and two of config/synth_moves7.yaml (wide distances added; seeds 23, 24). The
+# export is the exact mean of the last two (rank 64), re-factored to rank 32, chosen on the dev
+# suite and the operator dev set over the means of the first two and of the middle two
+# (docs/results.md). About 11 minutes a stage on this 2-core CPU.
 base: ""                  # the shipped GGUF base (models/default.yaml)
 prompt_style: moves
 stages:
-  - name: moves4
-    synth: {config: config/synth_moves4.yaml, seed: 17}
+  - name: moves6
+    synth: {config: config/synth_moves5.yaml, seed: 19}
     train: config/train_sft.yaml
-    set: {init_adapter: config/start_adapter/ro-slm-smollm2-135m-moves-mean23.lora.gguf, max_train_examples: 1200,
+    set: {init_adapter: config/start_adapter/ro-slm-smollm2-135m-moves-mean45.lora.gguf, max_train_examples: 1200,
           batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40, checkpoint_every: 10,
-          keep_checkpoints: 3, seed: 17}
-  - name: moves5
-    synth: {config: config/synth_moves5.yaml, seed: 18}
+          keep_checkpoints: 3, seed: 19}
+  - name: moves7
+    synth: {config: config/synth_moves5.yaml, seed: 20}
     train: config/train_sft.yaml
-    init_from: moves4
+    init_from: moves6
     set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
-          checkpoint_every: 10, keep_checkpoints: 3, seed: 18}
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 20}
+  - name: moves8
+    synth: {config: config/synth_moves6.yaml, seed: 21}
+    train: config/train_sft.yaml
+    init_from: moves7
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 21}
+  - name: moves9
+    synth: {config: config/synth_moves6.yaml, seed: 22}
+    train: config/train_sft.yaml
+    init_from: moves8
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 22}
+  - name: moves10
+    synth: {config: config/synth_moves7.yaml, seed: 23}
+    train: config/train_sft.yaml
+    init_from: moves9
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 23}
+  - name: moves11
+    synth: {config: config/synth_moves7.yaml, seed: 24}
+    train: config/train_sft.yaml
+    init_from: moves10
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 24}
 export:
-  adapters: [moves4, moves5]   # their exact mean: chosen on the dev suite and the operator dev set
-  rank: 32                     # re-factored from 128 to one adapter's size (docs/results.md)
+  adapters: [moves10, moves11]   # their exact mean
+  rank: 32
   out: model.lora.gguf

@@ -1,6 +1,6 @@
 # roslm recipe config/recipe_moves_mean23.yaml --out runs/moves_mean23
 #
-# The start adapter of config/recipe_moves.yaml (config/start_adapter/ro-slm-smollm2-135m-moves-mean23.lora.gguf),
+# The start adapter of config/recipe_moves_mean45.yaml (config/start_adapter/ro-slm-smollm2-135m-moves-mean23.lora.gguf),
 # shipped before it: the compositional adapter (models/ro-slm-smollm2-135m-compositional.lora.gguf,
 # built by config/recipe_compositional.yaml) continued on three SFT stages of the moves program
 # style (config/synth_moves.yaml, seeds 14 and 15, then config/synth_moves3.yaml, seed 16, with more

@@ -1,6 +1,6 @@
 # roslm recipe config/recipe_rover_mean56.yaml --out runs/rover_mean56
 #
-# The start adapter of config/recipe_rover.yaml (config/start_adapter/ro-slm-smollm2-135m-rover-mean56.lora.gguf),
+# The start adapter of config/recipe_rover78.yaml (config/start_adapter/ro-slm-smollm2-135m-rover-mean56.lora.gguf),
 # shipped before it: two SFT stages on rover pairs (config/synth_rover.yaml, seeds 24 and
 # 25), the first continuing the previous shipped rover adapter, v4 (config/start_adapter/ro-slm-smollm2-135m-rover-v4.lora.gguf:
 # 1,200 pairs of seed 23 on v3, which goes back through v2 to the drone adapter; its training

@@ -1,4 +1,4 @@
-# roslm synth settings for the rover stage after config/recipe_rover.yaml's two: the mix of
+# roslm synth settings for the rover stages of config/recipe_rover78.yaml: the mix of
 # config/synth_rover.yaml plus the mission kinds that file does not draw, whose legs, counts or
 # distances the operator leaves to be worked out: lawnmower sweeps of an area in lanes, outward
 # square spirals, odom waypoints given from the start, inspection stops (turn to look and back), and

@@ -131,6 +131,10 @@ class LlamaCppModel:
                    params["model.seed"], params["model.prompt_lookup_tokens"],
                    program_grammar(PROFILES[params["robot.profile"]].api) if params["model.grammar"] else "")
 
+    def context_tokens(self) -> list[int]:
+        """The tokens llama.cpp has evaluated in its context: the last prompt and the completion."""
+        return list(self._llm.input_ids[:self._llm.n_tokens])
+
     def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
         started = time.monotonic()
         first_token_at = None

@@ -31,6 +31,11 @@ each only where the reading is unambiguous:
   ...", "two laps of". A shape driven "turning left at each corner" (or "nose first", "facing travel")
   needs its corner turns of the exterior angle that way round and its sides driven forward ("tail
   first": backward); sides listed after the shape ("forward, left, back, right") are its legs.
+* waypoints: points written as coordinates, "(2, 1), then (4, 3)", in a text that calls them
+  waypoints, points, positions or coordinates, are odom metres (east, north) from the start; the plan
+  passes within 0.3 m of each, in the order given unless the text reorders steps.
+* a closing heading: a text whose last clause only faces a compass point ("..., and face north",
+  "end up facing east") and nothing reorders ends at that heading.
 * and where every clause of the instruction is read and every repetition's scope is certain: no more
   moves than the instruction states, and an instruction made only of closed shapes ends where it
   began, going round the stated way ("clockwise") when it says which.
@@ -103,6 +108,9 @@ _FRAME_PHRASE = re.compile(
     r"\b(?:in|using|within|relative to|on|w\.r\.t\.?) (?:the |its |your |the rover's |the robot's )?(?:own )?"
     r"(?:(?:body|base_link|robot|rover|local|world|global|odom|odometry|map|fixed) )?(?:frame|coordinates|axes"
     r"|coordinate frame|terms)\b|\b(?:in|on) (?:the )?(?:odom|odometry|map|world)\b|\b(?:body|odom)[- ]frame\b")
+# "(2, 1)" as a place: only where the text calls such pairs points (rather than, say, a size).
+_WAYPOINT_WORD = re.compile(r"\b(?:waypoints?|points?|positions?|coordinates|locations?|spots?)\b")
+_POINT_PAIR = re.compile(rf"\(\s*(-?\s?{_NUM})\s*,\s*(-?\s?{_NUM})\s*\)")
 _ORDER = re.compile(r"\b(?:before|first|prior|beforehand|earlier|previous|previously|opening|closing|last step"
                     r"|last move|in between)\b|\bafter(?! (?:that|this|which)\b)")
 
@@ -351,6 +359,9 @@ class Reading:
     shapes: list[tuple[_Shape, int]] = field(default_factory=list)  # (shape, times)
     returns: bool = False
     return_last: bool = False  # nothing moves after the return, and nothing reorders the text
+    waypoints: list[tuple[float, float]] = field(default_factory=list)  # (east, north) m from the start
+    ordered: bool = True  # nothing reorders the text ("before", "first")
+    final_heading: tuple[float, str] | None = None  # the heading the last clause faces, and nothing after it
     complete: bool = False  # every clause read, every repetition's scope certain
     clauses: list[_Clause] = field(default_factory=list)
 
@@ -425,6 +436,10 @@ def read(instruction: str) -> Reading | None:
     text = _rover_normalize(instruction)
     if len(text) > 2000 or _UNREADABLE.search(_blank(_HOW, text)):
         return None
+    waypoints = []
+    if _WAYPOINT_WORD.search(text):
+        waypoints = [(float(m[1].replace(" ", "")), float(m[2].replace(" ", ""))) for m in _POINT_PAIR.finditer(text)]
+        text = _POINT_PAIR.sub("the point", text)
     clauses: list[_Clause] = []
     for index, sentence in enumerate(_sentences(text)):
         steps = [_bare_numbers(step) for step in _steps(sentence)]
@@ -436,7 +451,10 @@ def read(instruction: str) -> Reading | None:
         clauses += own
     if not clauses:
         return None
-    reading = Reading(clauses=clauses)
+    reading = Reading(clauses=clauses, waypoints=waypoints, ordered=not _ORDER.search(text))
+    last = clauses[-1]
+    if reading.ordered and last.read and len(last.headings) == 1 and not (last.states or last.returns):
+        reading.final_heading = last.headings[0]
     times, certain = _multiplicities(clauses)
     for clause, n in zip(clauses, times):
         reading.moves += clause.moves * n
@@ -459,8 +477,7 @@ def read(instruction: str) -> Reading | None:
     reading.returns = bool(returning)
     if returning:
         later = clauses[returning[-1] + 1:]
-        reading.return_last = (not any(c.moves or c.shape or not c.read for c in later)
-                               and not _ORDER.search(text))
+        reading.return_last = not any(c.moves or c.shape or not c.read for c in later) and reading.ordered
     reading.complete = certain and all(clause.read for clause in clauses)
     return reading
 
@@ -1065,6 +1082,25 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
         if not any(abs(wrap_delta(p[3] - yaw)) <= HEADING_TOLERANCE_DEG for p in poses):
             findings.append(Finding("heading", f"the instruction says to face {word} ({yaw:g} degrees), but the "
                                                f"plan never does (it ends at {poses[-1][3] % 360:.0f} degrees)"))
+    if reading.final_heading is not None:
+        yaw, word = reading.final_heading
+        if abs(wrap_delta(poses[-1][3] - yaw)) > HEADING_TOLERANCE_DEG:
+            findings.append(Finding("heading", f"the instruction ends facing {word} ({yaw:g} degrees), but the "
+                                               f"plan ends at {poses[-1][3] % 360:.0f} degrees"))
+    # waypoints
+    if reading.ordered:
+        reached = 0
+        for pose in poses:
+            if reached < len(reading.waypoints) and _at(pose, start, reading.waypoints[reached]):
+                reached += 1
+        missed = reading.waypoints[reached:]
+    else:
+        missed = [w for w in reading.waypoints if not any(_at(p, start, w) for p in poses)]
+    if missed:
+        east, north = missed[0]
+        how = "reaches it out of order" if any(_at(p, start, missed[0]) for p in poses) else "never reaches it"
+        findings.append(Finding("waypoint", f"the instruction gives the point ({east:g}, {north:g}) m from the "
+                                            f"start, but the plan {how}"))
     # returns
     if reading.returns:
         gap = math.dist(poses[-1][:2], start[:2])
@@ -1098,6 +1134,10 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
                     findings.append(Finding("shape", f"the instruction asks for a {reading.shapes[0][0].name} "
                                                      f"driven {way}, but the plan goes round the other way"))
     return findings
+
+
+def _at(pose: Pose, start: Pose, point: tuple[float, float]) -> bool:
+    return math.dist(pose[:2], (start[0] + point[0], start[1] + point[1])) <= HOME_TOLERANCE_M
 
 
 def _signed_area(points: list[tuple[float, float]]) -> float:

@@ -2,22 +2,25 @@
 
     .venv/bin/python scripts/bench_speed.py [--n 12] [--threads 2] [--merge-type q8_0] [--json speed.json]
 
-Configurations: ``raw`` (the base GGUF with no adapter, teacher-forced one token at a time through
-fixed program text, so that it measures llama.cpp's decode alone), ``raw-merged`` (the same on the
-merged GGUF that ``merged`` runs, in every run: what its weight type costs llama.cpp, apart from
-anything the node does), ``merged`` (the node's default: the adapter merged into the base, as Q8_0
-or ``--merge-type``), ``adapter`` (base + adapter at run time, ``model.merge_adapter: false``),
-``lookup`` (the merged model drafting ``--lookup-tokens`` tokens by prompt lookup,
-``model.prompt_lookup_tokens``) and ``grammar`` (the merged model decoding under the program
-grammar, ``model.grammar``). Each configuration is loaded in turn, for its load time (for the
-merged ones, hashing the base and the adapter to find the cached merge included) and its peak RSS
-(the process's RSS before any model, plus the rise of its peak while this one loads and writes one
-untimed program; that program also puts the system prompt in the KV cache, as in a running node).
-Then each of the first N basic and advanced tasks runs on every configuration but the raw rows, in
-an order that rotates from task to task, with one decode of each raw row before it, so that a busy
-machine slows all of them alike. A task's time is the node's time to a verified program:
-``correction.choose`` with the node's settings (generation, pre-flight, the consistency check and
-any extra candidates).
+Configurations: ``raw`` (the base GGUF with no adapter and no sampling, replaying the tokens the
+node configurations wrote: each generation's prompt in one batch, then its completion one token per
+decode call, as generation does, so that it measures llama.cpp's decode alone on the same tokens at
+the same context positions), ``raw-merged`` (the same on the merged GGUF that ``merged`` runs: what
+its weight type costs llama.cpp, apart from anything the node does), ``merged`` (the node's
+default: the adapter merged into the base, as Q8_0 or ``--merge-type``), ``adapter`` (base +
+adapter at run time, ``model.merge_adapter: false``), ``lookup`` (the merged model drafting
+``--lookup-tokens`` tokens by prompt lookup, ``model.prompt_lookup_tokens``) and ``grammar`` (the
+merged model decoding under the program grammar, ``model.grammar``). Each configuration is loaded in
+turn, for its load time (for the merged ones, hashing the base and the adapter to find the cached
+merge included) and its peak RSS (the process's RSS before any model, plus the rise of its peak
+while this one loads and decodes once, untimed; for a node configuration that is one program, which
+also puts the system prompt in the KV cache, as in a running node). Then each of the first N basic
+and advanced tasks runs on every node configuration, in an order that rotates from task to task,
+and right after them each raw row replays what they wrote for that task (in an order that rotates
+too), so that a busy machine slows all of them alike. Each node configuration's decode rate is
+set against the raw rows' rate on its own tokens. A task's time is the node's time to a verified
+program: ``correction.choose`` with the node's settings (generation, pre-flight, the consistency
+check and any extra candidates).
 """
 from __future__ import annotations
 
@@ -36,39 +39,47 @@ from ro_slm_ros.evaluation.suites import load_suite
 from ro_slm_ros.merge import MERGE_TYPES, QUANT, ensure_merged
 from ro_slm_ros.mission import MissionRunner
 from ro_slm_ros.model import LlamaCppModel
-from ro_slm_ros.prompt import chat_messages
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
 SUITES = ("basic", "advanced")
 NODE_CONFIGS = ("merged", "adapter", "lookup", "grammar")
 RAW_ROWS = ("raw", "raw-merged")
-RAW_TOKENS = 128  # about one program of the shipped model
 WARM_UP = "Climb 2 m, then turn right 90 degrees."  # in no suite
 
 
-class RawDecoder:
-    """A GGUF in plain llama.cpp: a fixed prompt (``prefill``), then, on each ``decode_rate``,
-    fixed program text fed after it one token per decode call, as generation does, without sampling
-    or an adapter."""
+class Recording:
+    """A node model that keeps, for each generation, the tokens llama.cpp evaluated and how many of
+    them were the prompt, for the raw rows to replay."""
 
-    def __init__(self, path: Path, prompt: str, program: str, threads: int, n_ctx: int):
+    def __init__(self, model: LlamaCppModel):
+        self.model = model
+        self.model_path = model.model_path
+        self.replays: list[tuple[list[int], int]] = []
+
+    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None):
+        generation = self.model.generate(instruction, temperature, seed)
+        self.replays.append((self.model.context_tokens(), generation.prompt_tokens))
+        return generation
+
+
+class RawDecoder:
+    """A GGUF in plain llama.cpp, without sampling or an adapter: ``replay`` evaluates a prompt in
+    one batch, then the completion that followed it one token per decode call, as generation does."""
+
+    def __init__(self, path: Path, threads: int, n_ctx: int):
         from llama_cpp import Llama
 
         self.model_path = path
         self.llm = Llama(model_path=str(path), n_threads=threads, n_ctx=n_ctx, verbose=False)
-        self.prompt = self.llm.tokenize(prompt.encode(), add_bos=False, special=True)
-        self.program = self.llm.tokenize(program.encode(), add_bos=False)[:RAW_TOKENS]
 
-    def prefill(self) -> None:
+    def replay(self, tokens: list[int], prompt_length: int) -> tuple[int, float]:
+        """Tokens decoded after the prompt, and the seconds they took."""
         self.llm.reset()
-        self.llm.eval(self.prompt)
-
-    def decode_rate(self) -> float:
-        self.llm.n_tokens = len(self.prompt)  # the next eval drops the KV cache after the prompt
+        self.llm.eval(tokens[:prompt_length])
         started = time.perf_counter()
-        for token in self.program:
+        for token in tokens[prompt_length:]:
             self.llm.eval([token])
-        return len(self.program) / (time.perf_counter() - started)
+        return len(tokens) - prompt_length, time.perf_counter() - started
 
 
 def reset_peak_rss() -> None:
@@ -89,12 +100,14 @@ def p90(values: list[float]) -> float:
     return statistics.quantiles(values, n=10, method="inclusive")[-1] if len(values) > 1 else values[0]
 
 
-def node_task(model: LlamaCppModel, runner: MissionRunner, params: dict, instruction: str) -> dict:
+def node_task(model: Recording, runner: MissionRunner, params: dict, instruction: str) -> dict:
+    model.replays = []
     started = time.perf_counter()
     choice = choose(instruction, model, runner.preflight, config.correction_settings(params))
     elapsed = time.perf_counter() - started
     generations = [candidate.generation for candidate in choice.candidates]
     return {"time_s": elapsed, "verified": choice.chosen is not None, "candidates": len(generations),
+            "replays": model.replays,
             "completion_tokens": sum(g.completion_tokens for g in generations),
             "decode_s": sum(g.decode_s for g in generations), "prefill_s": generations[0].prefill_s}
 
@@ -138,23 +151,19 @@ def main() -> None:
     merged_file = ensure_merged(choice.path, choice.lora_path, log=built.append, quant=args.merge_type)
     build_s = time.perf_counter() - started if built else None
     tasks = {suite: load_suite(suite)[1][:args.n] for suite in SUITES}
-    programs = "\n".join(task.reference for suite in SUITES for task in tasks[suite] if task.reference)
 
-    def merged_model(**extra) -> LlamaCppModel:
+    def merged_model(**extra) -> Recording:
         """The merged model as the node finds it (hashing the base and the adapter), of ``--merge-type``."""
         path = ensure_merged(choice.path, choice.lora_path, quant=args.merge_type)
-        return LlamaCppModel.from_params(dict(params, **{"model.path": str(path), "model.lora_path": "",
-                                                         "model.prompt_style": choice.prompt_style,
-                                                         "model.merge_adapter": False}, **extra))
-
-    raw_prompt = " ".join(message["content"] for message in chat_messages(WARM_UP, choice.prompt_style))
+        return Recording(LlamaCppModel.from_params(dict(params, **{"model.path": str(path), "model.lora_path": "",
+                                                                   "model.prompt_style": choice.prompt_style,
+                                                                   "model.merge_adapter": False}, **extra)))
 
     loaders = {
-        "raw": lambda: RawDecoder(choice.path, raw_prompt, programs, params["model.n_threads"], params["model.n_ctx"]),
-        "raw-merged": lambda: RawDecoder(merged_file, raw_prompt, programs, params["model.n_threads"],
-                                         params["model.n_ctx"]),
+        "raw": lambda: RawDecoder(choice.path, params["model.n_threads"], params["model.n_ctx"]),
+        "raw-merged": lambda: RawDecoder(merged_file, params["model.n_threads"], params["model.n_ctx"]),
         "merged": merged_model,
-        "adapter": lambda: LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": False})),
+        "adapter": lambda: Recording(LlamaCppModel.from_params(dict(params, **{"model.merge_adapter": False}))),
         "lookup": lambda: merged_model(**{"model.prompt_lookup_tokens": args.lookup_tokens}),
         "grammar": lambda: merged_model(**{"model.grammar": True}),
     }
@@ -162,44 +171,53 @@ def main() -> None:
                            config.execution_limits(params))
     figures: dict = {"machine": {"cpu": _cpu_name(), "cores": os.cpu_count(), "system": platform.platform()},
                      "threads": params["model.n_threads"], "n": args.n, "merge_type": args.merge_type, "merge_build_s": build_s,
-                     "base": str(choice.path), "adapter": str(choice.lora_path), "configs": {}}
+                     "base": str(choice.path), "adapter": str(choice.lora_path),
+                     "configs": {name: {} for name in (*RAW_ROWS, *configs)}}
 
     baseline_mb = figures["baseline_rss_mb"] = rss_mb("VmRSS")
     models = {}
-    for name in (*RAW_ROWS, *configs):
+    warm_up: list[tuple[list[int], int]] = []
+    for name in (*configs, *RAW_ROWS):  # the raw rows warm up on the first node configuration's program
         before_mb = rss_mb("VmRSS")
         reset_peak_rss()
         loading = time.perf_counter()
         models[name] = loaders[name]()
         load_s = time.perf_counter() - loading
         if name in RAW_ROWS:
-            models[name].prefill()
-            models[name].decode_rate()
+            models[name].replay(*warm_up[0])
         else:
-            node_task(models[name], runner, params, WARM_UP)
-        figures["configs"][name] = {"file": str(models[name].model_path), "load_s": load_s,
-                                    "peak_rss_mb": baseline_mb + rss_mb("VmHWM") - before_mb}
+            warm_up += node_task(models[name], runner, params, WARM_UP)["replays"]
+        figures["configs"][name].update({"file": str(models[name].model_path), "load_s": load_s,
+                                         "peak_rss_mb": baseline_mb + rss_mb("VmHWM") - before_mb})
 
-    raw_rates: dict[str, list[float]] = {name: [] for name in RAW_ROWS}
+    # raw[raw row][node configuration]: [tokens, seconds] of the raw row replaying that configuration's generations
+    raw = {row: {name: [0, 0.0] for name in configs} for row in RAW_ROWS}
     rows: dict[str, dict[str, list[dict]]] = {name: {suite: [] for suite in SUITES} for name in configs}
     for suite in SUITES:
         for number, task in enumerate(tasks[suite]):
-            turn = number % len(RAW_ROWS)
-            for name in RAW_ROWS[turn:] + RAW_ROWS[:turn]:
-                raw_rates[name].append(models[name].decode_rate())
             shift = number % len(configs)
             for name in configs[shift:] + configs[:shift]:
                 rows[name][suite].append(node_task(models[name], runner, params, task.instruction))
+            turn = number % len(RAW_ROWS)
+            for row in RAW_ROWS[turn:] + RAW_ROWS[:turn]:
+                for name in configs:
+                    for replay in rows[name][suite][-1]["replays"]:
+                        tokens, seconds = models[row].replay(*replay)
+                        raw[row][name][0] += tokens
+                        raw[row][name][1] += seconds
 
-    raw_rate = statistics.median(raw_rates["raw"])
-    for name in RAW_ROWS:
-        figures["configs"][name]["decode_tokens_per_s"] = statistics.median(raw_rates[name])
-        figures["configs"][name]["decode_ratio_to_raw"] = figures["configs"][name]["decode_tokens_per_s"] / raw_rate
+    def raw_rate(row: str, names=configs) -> float:
+        return sum(raw[row][name][0] for name in names) / sum(raw[row][name][1] for name in names)
+
+    for row in RAW_ROWS:
+        figures["configs"][row]["decode_tokens_per_s"] = raw_rate(row)
+        figures["configs"][row]["decode_ratio_to_raw"] = raw_rate(row) / raw_rate("raw")
     for name in configs:
         entry = figures["configs"][name]
         entry["suites"] = {suite: summarise(rows[name][suite]) for suite in SUITES}
         entry["decode_tokens_per_s"] = summarise(rows[name]["basic"] + rows[name]["advanced"])["decode_tokens_per_s"]
-        entry["decode_ratio_to_raw"] = entry["decode_tokens_per_s"] / raw_rate
+        entry["raw_decode_tokens_per_s"] = raw_rate("raw", [name])  # raw llama.cpp on this configuration's tokens
+        entry["decode_ratio_to_raw"] = entry["decode_tokens_per_s"] / entry["raw_decode_tokens_per_s"]
     figures["process_peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
     print(f"{figures['machine']['cpu']}, {figures['machine']['cores']} cores, {figures['threads']} threads, "

@@ -131,6 +131,12 @@ CORRECT = [
     ("Drive a zig-zag of five 1 m legs that alternate between north-east and south-east.",
      "import math\nr = math.sqrt(0.5)\nx, y, yaw = gv.get_pose()\nfor i in range(5):\n"
      "    y = y - r if i % 2 == 0 else y + r\n    x = x + r\n    gv.move_to(x, y)"),  # starting south-east
+    ("Visit the waypoints (2, 1) and then (2, 3), then come home.",
+     "gv.move_to(2, 1)\ngv.move_to(2, 3)\ngv.move_to(0, 0)"),
+    ("Drive to the points (1, 0), (1, -1.5) and (-1, -1.5) in turn.",
+     "gv.move(1, 0)\ngv.move(0, -1.5)\ngv.move_to(-1, -1.5)"),
+    ("Drive 2 m forward, then face north.", "gv.move(2, 0)\ngv.turn_to(90)"),
+    ("Face north, then drive 2 m forward.", "gv.turn_to(90)\ngv.move(2, 0)"),
 ]
 
 
@@ -178,6 +184,11 @@ FAULTS = [
     ("Turn left 90 degrees.", "gv.turn(90)\ngv.move(1, 0)", "steps"),  # a move nobody asked for
     ("Left 90, forward 2, right 1.", "gv.turn(90)\ngv.move(2, 0)\ngv.move(0, 1)", "direction"),
     ("Rotate to a yaw of -90, then creep ahead 1.5 metres.", "gv.turn_to(90)\ngv.move(1.5, 0)", "heading"),
+    ("Visit the waypoints (2, 1) and then (2, 3), then come home.",
+     "gv.move_to(2, 1)\ngv.move_to(3, 2)\ngv.move_to(0, 0)", "waypoint"),  # a point with its axes swapped
+    ("Visit the points (1, 0), then (1, 1).", "gv.move_to(1, 1)\ngv.move_to(1, 0)", "waypoint"),  # out of order
+    ("Drive 1 m forward, face north, drive 1 m forward and face west.",  # west on the way, not at the end
+     "gv.move(1, 0)\ngv.turn_to(90)\ngv.move(1, 0)\ngv.turn_to(180)\ngv.turn_to(90)", "heading"),
 ]
 
 
@@ -324,9 +335,9 @@ def suite_rates():
 # rover_advanced 92% / 92% / 92%, rover_dev 92% / 92% / 93%. What it misses: faults in moves whose
 # direction the text leaves to a heading rule or a shape it does not read (a figure-8 of two squares, "the
 # same way"), a swapped final corner turn, and the order of moves, which it does not check. The rover dev
-# suite's mission category, added later, is floored apart: the check reads few of its words (waypoint
-# coordinates, lanes, "double that distance", laps), and catches 40% / 49% / 15% there (the rest of the
-# suite: 92% / 92% / 94%).
+# suite's mission category, added later, is floored apart: the check reads few of its words (lanes,
+# "double that distance", laps; waypoint coordinates only as points to reach, which the faults before a
+# return do not test), and catches 40% / 49% / 15% there (the rest of the suite: 92% / 92% / 94%).
 SUITE_FLOORS = {
     "rover_basic": {"negated move": 0.92, "scaled move": 0.95, "swapped turn": 0.95},
     "rover_advanced": {"negated move": 0.85, "scaled move": 0.85, "swapped turn": 0.85},

@@ -4,6 +4,7 @@ import io
 import json
 import math
 import random
+import re
 import tokenize
 from pathlib import Path
 
@@ -450,6 +451,49 @@ def test_the_fifth_moves_stage_draws_every_repeated_group_and_words_groups_with_
     unscoped = {composer.c_repeat(pair, None)[0] for _ in range(200)}
     assert any(text.endswith(("three times", "3 times", "thrice")) and ";" not in text for text in unscoped)
     rows = read(tmp_path / "train.jsonl")
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+
+
+def test_the_terse_register_appears_only_where_the_config_sets_it_and_every_sample_verifies(tmp_path):
+    """config/synth_moves6.yaml words a quarter of the compositional instructions tersely ("up 5,
+    north 3, yaw right 40"); config/synth_moves5.yaml, without the setting, never does."""
+    terse = re.compile(r"/(?:tc\d|[^/]*\btm\d|[^/]*\btt\d)")
+    for name, seed, wanted in (("synth_moves6", 5, True), ("synth_moves5", 5, False)):
+        config = SynthConfig.load(ROOT / "config" / f"{name}.yaml", {"plans": 200})
+        stats = synthesize(config, tmp_path / name, seed=seed)
+        assert stats["verification"]["failed"] == 0
+        rows = read(tmp_path / name / "train.jsonl")
+        tersely = [row for row in rows if terse.search(row["meta"].get("form", ""))]
+        assert bool(tersely) == wanted, name
+        for row in tersely:
+            assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+    said = " ".join(row["messages"][1]["content"].lower() for row in read(tmp_path / "synth_moves6" / "train.jsonl"))
+    assert re.search(r"\b(?:up|climb|rise|down|descend|drop) (?:\d+|[a-z]+)(?:[,.]|$)", said)
+    assert re.search(r"\b(?:yaw|turn|rotate) (?:left|right) \d+(?:[,.]|$)", said)
+
+
+def test_wide_distances_are_drawn_only_where_the_config_sets_them_and_every_sample_verifies(tmp_path):
+    """config/synth_moves7.yaml gives a quarter of the single moves a half metre, a metre and a half
+    or a distance beyond 12 m ("one and a half metres", "twenty metres"); without the setting no
+    move leaves distance_m's whole metres."""
+    from ro_slm_ros.synthesis.tasks import WIDE_DISTANCES_M
+
+    def distances(config):
+        sampler = TaskSampler(config, random.Random(6))
+        return {step.distance for _ in range(300) for step in sampler.compositional().steps
+                if isinstance(step, Move) and step.angle is None}
+
+    wide = SynthConfig.load(ROOT / "config/synth_moves7.yaml").sampler
+    assert distances(wide) & set(WIDE_DISTANCES_M) - set(range(2, 13)) == set(WIDE_DISTANCES_M) - set(range(2, 13))
+    assert distances(SynthConfig.load(ROOT / "config/synth_moves6.yaml").sampler) <= set(range(2, 13))
+    config = SynthConfig.load(ROOT / "config/synth_moves7.yaml", {"plans": 200})
+    stats = synthesize(config, tmp_path, seed=7)
+    assert stats["verification"]["failed"] == 0
+    rows = read(tmp_path / "train.jsonl")
+    said = " ".join(row["messages"][1]["content"].lower() for row in rows)
+    assert "and a half" in said and re.search(r"\b(?:thirteen|fourteen|fifteen|sixteen|eighteen|twenty)\b", said)
+    assert any("1.5" in row["messages"][2]["content"] for row in rows)
     for row in rows:
         assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
 

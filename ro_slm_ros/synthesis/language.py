@@ -26,6 +26,8 @@ BODY_FRAME = ("in the drone's body frame", "in the body frame", "in its body fra
 AXIS_WORDS = {"forward": ("forward", "forwards", "ahead"), "backward": ("backward", "back", "backwards"),
               "right": ("right", "to the right"), "left": ("left", "to the left"),
               "up": ("up", "upward", "upwards"), "down": ("down", "downward")}
+TERSE_BODY_WORDS = {"forward": ("forward", "ahead"), "backward": ("back", "backward"),
+                    "left": ("left", "strafe left", "slide left"), "right": ("right", "strafe right", "slide right")}
 COMPASS_WORDS = {"north": ("north", "northward", "to the north", "due north"),
                  "south": ("south", "southward", "to the south", "due south"),
                  "east": ("east", "eastward", "to the east", "due east"),
@@ -93,6 +95,16 @@ SQUARE_PURPOSES = ("to cover the whole area", "to scan around {thing}", "to surv
                    "to inspect the perimeter")
 
 
+WIDE_NUMBER_WORDS = {0.5: "a half", 1.5: "one and a half", 2.5: "two and a half", 3.5: "three and a half",
+                     4.5: "four and a half", 13: "thirteen", 14: "fourteen", 15: "fifteen", 16: "sixteen",
+                     18: "eighteen", 20: "twenty", 25: "twenty-five"}
+
+
+def _wide(n: int | float) -> bool:
+    """Whether ``n`` is a distance that only ``tasks.WIDE_DISTANCES_M`` draws (a half, or beyond 12 m)."""
+    return not float(n).is_integer() or n > 12
+
+
 def capitalise(text: str) -> str:
     return text[:1].upper() + text[1:]
 
@@ -112,11 +124,27 @@ class Realiser:
         n = int(n)
         return NUMBER_WORDS[n] if n in NUMBER_WORDS and self.chance(0.25) else str(n)
 
-    def length(self, n: int) -> str:
+    def length(self, n: int | float) -> str:
+        if _wide(n):
+            return self._wide_length(n)
         unit = self.pick(("meters", "meters", "metres", "m", "m"))
         if n == 1:
             unit = {"meters": "meter", "metres": "metre"}.get(unit, unit)
         return f"{n} m" if unit == "m" else f"{self.number(n)} {unit}"
+
+    def bare_number(self, n: int | float) -> str:
+        """A distance without its unit, in digits or words."""
+        return self.pick((f"{n:g}", WIDE_NUMBER_WORDS[n])) if _wide(n) else self.number(n)
+
+    def _wide_length(self, n: float) -> str:
+        """A half or a distance beyond 12 m (``tasks.WIDE_DISTANCES_M``): "1.5 m", "one and a half
+        metres", "half a metre", "twenty metres"."""
+        unit = self.pick(("meters", "metres", "m"))
+        if n == 0.5:
+            return self.pick(("0.5 m", "half a metre", "half a meter", f"0.5 {unit}"))
+        if unit == "m" or self.chance(0.5):
+            return f"{n:g} {unit}"
+        return f"{WIDE_NUMBER_WORDS[n]} {unit}"
 
     def length_adjective(self, n: int) -> str:
         return self.pick((f"{self.number(n)}-meter", f"{self.number(n)}-metre", f"{n} m", f"{n}-m"))
@@ -546,7 +574,18 @@ WRAPPERS = (("", "", "plain"), ("please ", "", "please"), ("", ", please", "plea
 
 
 class Composer(Realiser):
-    """Wording of compositional specs. ``instruction`` and ``scenario`` return (text, form id, tags)."""
+    """Wording of compositional specs. ``instruction`` and ``scenario`` return (text, form id, tags).
+
+    ``terse_share``: the share of instructions spoken in the terse register, a direction word and a
+    bare number per step ("up 5, north 3, yaw right 40, forward 2"), each step in it with
+    ``TERSE_STEP`` probability; at 0 no draw is made for it, so the texts are those drawn before it."""
+
+    TERSE_STEP = 0.8
+
+    def __init__(self, rng: random.Random, terse_share: float = 0.0):
+        super().__init__(rng)
+        self.terse_share = terse_share
+        self._terse = False
 
     # small helpers ----------------------------------------------------------------------------
     def _t(self, options: list[tuple[str, str]]) -> tuple[str, str]:
@@ -570,10 +609,35 @@ class Composer(Realiser):
         word = MORE_GERUNDS.get(first) or GERUNDS.get(first)
         return f"{word} {rest}".strip() if word else None
 
+    def _terse_step(self) -> bool:
+        return self._terse and self.chance(self.TERSE_STEP)
+
+    def _terse_move(self, move: Move) -> tuple[str, str] | None:
+        """"up 5", "north 3", "left 2": a horizontal world move only where it names a compass point."""
+        if move.direction in ("up", "down"):
+            words = ("up", "climb", "rise") if move.direction == "up" else ("down", "descend", "drop")
+        elif move.frame == "world":
+            if not move.compass_words:
+                return None
+            words = (COMPASS[move.direction],)
+        else:
+            words = TERSE_BODY_WORDS[move.direction]
+        n = self.bare_number(move.distance)
+        return self._t([(f"tm{i}", t) for i, t in enumerate([f"{w} {n}" for w in words] + [f"{n} {words[0]}"])])
+
+    def _terse_turn(self, turn: Turn) -> tuple[str, str]:
+        """"yaw right 40", "left 90"."""
+        side = "right" if turn.by > 0 else "left"
+        n = f"{abs(turn.by):g}"
+        return self._t([(f"tt{i}", t) for i, t in enumerate((
+            f"yaw {side} {n}", f"turn {side} {n}", f"{side} {n}", f"rotate {side} {n}"))])
+
     # clauses per step -------------------------------------------------------------------------
     def c_move(self, move: Move) -> tuple[str, str]:
         if move.angle is not None:
             return self.c_slant(move)
+        if self._terse_step() and (terse := self._terse_move(move)):
+            return terse
         d = self.length(move.distance)
         if move.direction in ("up", "down"):
             up = move.direction == "up"
@@ -692,6 +756,8 @@ class Composer(Realiser):
                 f"face {name}", f"turn to face {name}", f"point the nose {name}", f"yaw until you face {name}",
                 f"rotate to face due {name}", f"set the heading to {name}", f"turn toward the {name}",
                 f"orient the drone {name}", f"swing round to face {name}"))])
+        if self._terse_step():
+            return self._terse_turn(turn)
         amount = abs(turn.by)
         right = turn.by > 0
         side = "right" if right else "left"
@@ -915,6 +981,8 @@ class Composer(Realiser):
         plain = not any("," in c or " and " in c or ":" in c for c in clauses)
         if n == 1:
             return clauses[0], "one"
+        if self._terse and plain:
+            return self._t([("tc0", ", ".join(clauses)), ("tc1", ". ".join(capitalise(c) for c in clauses))])
         if n == 2:
             a, b = clauses
             return self._t([("2a", f"{a}, then {b}"), ("2b", f"{a} and then {b}"), ("2c", f"{a}. Then {b}"),
@@ -991,6 +1059,7 @@ class Composer(Realiser):
         return text, rid, False
 
     def compose(self, spec: TaskSpec) -> tuple[str, str, tuple[str, ...]]:
+        self._terse = bool(self.terse_share) and self.chance(self.terse_share)
         clauses, ids = [], []
         for index, step in enumerate(spec.steps):
             text, tid = self.clause_of(step, (spec.steps, index))

@@ -50,6 +50,9 @@ class SynthConfig:
     # under the "moves" prompt; "table": one literal table of steps, under the "table" prompt, that
     # the runtime completes with its fixed loop (prompt.TABLE_LOOP). Drone data only.
     program_style: str = "blocks"
+    # share of compositional instructions in the terse register ("up 5, north 3, yaw right 40":
+    # language.Composer); at 0 the texts are those drawn before it existed
+    terse_share: float = 0.0
     # "drone" (the aw tasks above) or "rover" (synthesis/rover.py: gv tasks, drawn by ``rover``)
     profile: str = "drone"
     sampler: SamplerConfig = field(default_factory=SamplerConfig)
@@ -213,7 +216,7 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
     rng = random.Random(seed)
     plans, rejected = sample_plans(config, rng)
     realiser = Realiser(rng)
-    composer = Composer(rng)  # the same random stream; used for compositional specs only
+    composer = Composer(rng, config.terse_share)  # the same random stream; used for compositional specs only
     rover_wording = rover.RoverWording(rng)
     held_out = held_out_instructions(config.profile)
     admission = Admission(Decontaminator({k: t for source in held_out.values() for k, t in source.items()},

@@ -60,7 +60,7 @@ class Move:
     """
     frame: str
     direction: str
-    distance: int
+    distance: float  # whole metres but for WIDE_DISTANCES_M's halves
     vertical: str | None = None
     angle: int | None = None
     compass_words: bool = False
@@ -389,6 +389,14 @@ class SamplerConfig:
     # "move-move-move"; empty draws the groups drawn before these were configurable (mostly one move
     # or a turn then a move)
     repeat_bodies: dict[str, float] = field(default_factory=dict)
+    # share of a compositional task's single moves (body, world, vertical) whose distance is drawn
+    # from WIDE_DISTANCES_M, halves and distances beyond 12 m, rather than from distance_m; at 0 no
+    # draw is made for it, so the tasks are those drawn before it existed
+    wide_distances: float = 0.0
+
+
+# Distances operators give that distance_m (whole metres, 2 to 12 in the moves mixes) leaves out.
+WIDE_DISTANCES_M = (0.5, 1, 1.5, 2.5, 3.5, 4.5, 13, 14, 15, 16, 18, 20, 25)
 
 
 COMPLEXITY = {"square": "Low", "square-heading": "Medium", "square-repeat": "Medium",
@@ -404,6 +412,12 @@ class TaskSampler:
     def distance(self) -> int:
         low, high = self.config.distance_m
         return self.rng.randint(low, high)
+
+    def move_distance(self) -> float:
+        """A single move's distance: ``distance`` or, with ``wide_distances`` probability, a wide one."""
+        if self.config.wide_distances and self.rng.random() < self.config.wide_distances:
+            return self.rng.choice(WIDE_DISTANCES_M)
+        return self.distance()
 
     def _weighted(self, weights: dict):
         keys = list(weights)
@@ -563,10 +577,10 @@ class TaskSampler:
         rng, config = self.rng, self.config
         horizontal = ("forward", "backward", "left", "right")
         if kind in ("body", "world"):
-            return Move(kind, rng.choice(horizontal), self.distance(),
+            return Move(kind, rng.choice(horizontal), self.move_distance(),
                         compass_words=kind == "world" and rng.random() < 0.7)
         if kind == "vertical":
-            return Move("world", rng.choice(("up", "down")), self.distance(), frame_stated=False)
+            return Move("world", rng.choice(("up", "down")), self.move_distance(), frame_stated=False)
         if kind == "diagonal-2-axis":
             frame = rng.choice(("world", "body"))
             if rng.random() < 0.6:

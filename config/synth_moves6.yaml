@@ -1,0 +1,42 @@
+# roslm synth settings for the eighth and ninth moves stages (config/recipe_moves.yaml): config/synth_moves5.yaml's
+# mix, with a quarter of the compositional instructions in the terse register, a direction word and a
+# bare number per step ("up 5, north 3, yaw right 40, forward 2"), which no earlier mix drew: operators
+# speak so ("North 5, east 5, up 3"), and the single and sequence failures of the operator dev set
+# are mostly such commands flown with a number moved to the wrong axis.
+# Settings not listed here keep their defaults (SynthConfig and SamplerConfig in ro_slm_ros/synthesis/).
+compositional_share: 0.7
+terse_share: 0.25
+simple_share: 0.25
+program_style: moves
+sampler:
+  distance_m: [2, 12]
+  composition_steps: {1: 0.12, 2: 0.16, 3: 0.16, 4: 0.14, 5: 0.12, 6: 0.11, 7: 0.1, 8: 0.09}
+  composition_kinds:
+    body: 0.1
+    world: 0.1
+    vertical: 0.06
+    diagonal-2-axis: 0.07
+    diagonal-3-axis: 0.04
+    slanted: 0.05
+    turn: 0.07
+    heading: 0.06
+    shape: 0.1
+    repetition: 0.12
+    return-direct: 0.05
+    return-point: 0.04
+    retrace: 0.05
+    retrace-one: 0.03
+    return-heading: 0.03
+    face-back: 0.03
+    reference: 0.04
+  repeat_bodies: {move: 0.3, turn-move: 0.2, move-turn: 0.2, move-move: 0.22, move-move-move: 0.08}
+  square_families:
+    square: 0.06
+    square-heading: 0.2
+    square-repeat: 0.1
+    square-reverse: 0.14
+    square-mirror: 0.14
+    square-shift: 0.08
+    square-altitudes: 0.08
+    figure-8: 0.2
+  figure8_crossing: 0.8
