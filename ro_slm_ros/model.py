@@ -131,9 +131,21 @@ class LlamaCppModel:
                    params["model.seed"], params["model.prompt_lookup_tokens"],
                    program_grammar(PROFILES[params["robot.profile"]].api) if params["model.grammar"] else "")
 
-    def context_tokens(self) -> list[int]:
-        """The tokens llama.cpp has evaluated in its context: the last prompt and the completion."""
-        return list(self._llm.input_ids[:self._llm.n_tokens])
+    def generation_tokens(self, generation: Generation) -> tuple[list[int], int] | None:
+        """The last generation's tokens as llama.cpp evaluated them, the prompt and then the completion
+        that detokenizes to its text, and the prompt's length; None where they cannot be told apart.
+        ``Generation.completion_tokens`` counts streamed pieces, which are not always tokens (text
+        that may begin a stop string is held back and sent with the next piece), a run cut at
+        ``max_tokens`` leaves its last token unevaluated, and prompt lookup leaves rejected draft
+        tokens after the completion."""
+        context = list(self._llm.input_ids[:self._llm.n_tokens])
+        wanted, pieces = generation.text.encode(), generation.completion_tokens
+        for end in range(len(context), max(len(context) - 40, 0), -1):
+            guess = end - pieces
+            for start in sorted(range(max(guess - 8, 1), min(guess + 8, end) + 1), key=lambda k: abs(k - guess)):
+                if self._llm.detokenize(context[start:end]) == wanted:
+                    return context[:end], start
+        return None
 
     def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
         started = time.monotonic()

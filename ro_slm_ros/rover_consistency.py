@@ -31,11 +31,12 @@ each only where the reading is unambiguous:
   ...", "two laps of". A shape driven "turning left at each corner" (or "nose first", "facing travel")
   needs its corner turns of the exterior angle that way round and its sides driven forward ("tail
   first": backward); sides listed after the shape ("forward, left, back, right") are its legs.
-* waypoints: points written as coordinates, "(2, 1), then (4, 3)", in a text that calls them
-  waypoints, points, positions or coordinates, are odom metres (east, north) from the start; the plan
-  passes within 0.3 m of each, in the order given unless the text reorders steps.
-* a closing heading: a text whose last clause only faces a compass point ("..., and face north",
-  "end up facing east") and nothing reorders ends at that heading.
+* waypoints: points written as coordinates, "(2, 1), then (4, 3)", in a sentence that calls them
+  waypoints, points, positions or coordinates, are odom metres (east, north) from the start; the
+  plan's path passes within 0.3 m of each, in the order given unless the text reorders its steps or
+  allows any order.
+* a closing heading: a text whose last clause only faces a heading ("..., and face north", "end up
+  facing east", "a yaw of -90") and nothing reorders ends at that heading.
 * and where every clause of the instruction is read and every repetition's scope is certain: no more
   moves than the instruction states, and an instruction made only of closed shapes ends where it
   began, going round the stated way ("clockwise") when it says which.
@@ -108,9 +109,11 @@ _FRAME_PHRASE = re.compile(
     r"\b(?:in|using|within|relative to|on|w\.r\.t\.?) (?:the |its |your |the rover's |the robot's )?(?:own )?"
     r"(?:(?:body|base_link|robot|rover|local|world|global|odom|odometry|map|fixed) )?(?:frame|coordinates|axes"
     r"|coordinate frame|terms)\b|\b(?:in|on) (?:the )?(?:odom|odometry|map|world)\b|\b(?:body|odom)[- ]frame\b")
-# "(2, 1)" as a place: only where the text calls such pairs points (rather than, say, a size).
-_WAYPOINT_WORD = re.compile(r"\b(?:waypoints?|points?|positions?|coordinates|locations?|spots?)\b")
+# "(2, 1)" as a place: only in a sentence that calls such pairs points (rather than, say, a size);
+# "the starting point", "on the spot" or "point north" do not.
+_WAYPOINT_WORD = re.compile(r"\b(?:waypoints?|points|positions|coordinates|locations)\b")
 _POINT_PAIR = re.compile(rf"\(\s*(-?\s?{_NUM})\s*,\s*(-?\s?{_NUM})\s*\)")
+_ANY_ORDER = re.compile(r"\b(?:in )?(?:any|whichever|whatever) order\b")
 _ORDER = re.compile(r"\b(?:before|first|prior|beforehand|earlier|previous|previously|opening|closing|last step"
                     r"|last move|in between)\b|\bafter(?! (?:that|this|which)\b)")
 
@@ -436,10 +439,11 @@ def read(instruction: str) -> Reading | None:
     text = _rover_normalize(instruction)
     if len(text) > 2000 or _UNREADABLE.search(_blank(_HOW, text)):
         return None
-    waypoints = []
-    if _WAYPOINT_WORD.search(text):
-        waypoints = [(float(m[1].replace(" ", "")), float(m[2].replace(" ", ""))) for m in _POINT_PAIR.finditer(text)]
-        text = _POINT_PAIR.sub("the point", text)
+    waypoints = [(float(m[1].replace(" ", "")), float(m[2].replace(" ", "")))
+                 for sentence in _sentences(text) if _WAYPOINT_WORD.search(sentence)
+                 for m in _POINT_PAIR.finditer(sentence)]
+    if waypoints:
+        text = _POINT_PAIR.sub("the place", text)  # a word that states nothing ("point" would face)
     clauses: list[_Clause] = []
     for index, sentence in enumerate(_sentences(text)):
         steps = [_bare_numbers(step) for step in _steps(sentence)]
@@ -451,7 +455,7 @@ def read(instruction: str) -> Reading | None:
         clauses += own
     if not clauses:
         return None
-    reading = Reading(clauses=clauses, waypoints=waypoints, ordered=not _ORDER.search(text))
+    reading = Reading(clauses=clauses, waypoints=waypoints, ordered=not (_ORDER.search(text) or _ANY_ORDER.search(text)))
     last = clauses[-1]
     if reading.ordered and last.read and len(last.headings) == 1 and not (last.states or last.returns):
         reading.final_heading = last.headings[0]
@@ -1087,18 +1091,29 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
         if abs(wrap_delta(poses[-1][3] - yaw)) > HEADING_TOLERANCE_DEG:
             findings.append(Finding("heading", f"the instruction ends facing {word} ({yaw:g} degrees), but the "
                                                f"plan ends at {poses[-1][3] % 360:.0f} degrees"))
-    # waypoints
-    if reading.ordered:
-        reached = 0
-        for pose in poses:
-            if reached < len(reading.waypoints) and _at(pose, start, reading.waypoints[reached]):
-                reached += 1
+    # waypoints: along the path, each leg a straight segment
+    legs = list(zip(poses, poses[1:])) or [(start, start)]
+
+    def nearest(point: tuple[float, float], leg: tuple[Pose, Pose]) -> tuple[float, float]:
+        return _nearest_on_leg((start[0] + point[0], start[1] + point[1]), leg)
+
+    def passes(point: tuple[float, float], leg: tuple[Pose, Pose]) -> bool:
+        return nearest(point, leg)[0] <= HOME_TOLERANCE_M
+
+    if reading.ordered:  # each point further along the path than the one before
+        reached, leg, along = 0, 0, 0.0
+        while reached < len(reading.waypoints) and leg < len(legs):
+            gap, t = nearest(reading.waypoints[reached], legs[leg])
+            if gap <= HOME_TOLERANCE_M and t >= along:
+                reached, along = reached + 1, t
+            else:
+                leg, along = leg + 1, 0.0
         missed = reading.waypoints[reached:]
     else:
-        missed = [w for w in reading.waypoints if not any(_at(p, start, w) for p in poses)]
+        missed = [w for w in reading.waypoints if not any(passes(w, leg) for leg in legs)]
     if missed:
         east, north = missed[0]
-        how = "reaches it out of order" if any(_at(p, start, missed[0]) for p in poses) else "never reaches it"
+        how = "reaches it out of order" if any(passes(missed[0], leg) for leg in legs) else "never reaches it"
         findings.append(Finding("waypoint", f"the instruction gives the point ({east:g}, {north:g}) m from the "
                                             f"start, but the plan {how}"))
     # returns
@@ -1136,8 +1151,13 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
     return findings
 
 
-def _at(pose: Pose, start: Pose, point: tuple[float, float]) -> bool:
-    return math.dist(pose[:2], (start[0] + point[0], start[1] + point[1])) <= HOME_TOLERANCE_M
+def _nearest_on_leg(point: tuple[float, float], leg: tuple[Pose, Pose]) -> tuple[float, float]:
+    """How far ``point`` is from the straight leg between two poses, and where along it (0 to 1) the
+    nearest place is."""
+    (ax, ay), (bx, by) = leg[0][:2], leg[1][:2]
+    dx, dy = bx - ax, by - ay
+    t = 0.0 if dx == dy == 0 else max(0.0, min(1.0, ((point[0] - ax) * dx + (point[1] - ay) * dy) / (dx * dx + dy * dy)))
+    return math.dist(point, (ax + t * dx, ay + t * dy)), t
 
 
 def _signed_area(points: list[tuple[float, float]]) -> float:

@@ -49,16 +49,22 @@ WARM_UP = "Climb 2 m, then turn right 90 degrees."  # in no suite
 
 class Recording:
     """A node model that keeps, for each generation, the tokens llama.cpp evaluated and how many of
-    them were the prompt, for the raw rows to replay."""
+    them were the prompt, for the raw rows to replay (``unmatched`` counts the generations whose
+    tokens could not be told apart, which are not replayed)."""
 
     def __init__(self, model: LlamaCppModel):
         self.model = model
         self.model_path = model.model_path
         self.replays: list[tuple[list[int], int]] = []
+        self.unmatched = 0
 
     def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None):
         generation = self.model.generate(instruction, temperature, seed)
-        self.replays.append((self.model.context_tokens(), generation.prompt_tokens))
+        replay = self.model.generation_tokens(generation)
+        if replay is None:
+            self.unmatched += 1
+        else:
+            self.replays.append(replay)
         return generation
 
 
@@ -217,6 +223,7 @@ def main() -> None:
         entry["suites"] = {suite: summarise(rows[name][suite]) for suite in SUITES}
         entry["decode_tokens_per_s"] = summarise(rows[name]["basic"] + rows[name]["advanced"])["decode_tokens_per_s"]
         entry["raw_decode_tokens_per_s"] = raw_rate("raw", [name])  # raw llama.cpp on this configuration's tokens
+        entry["unreplayed_generations"] = models[name].unmatched
         entry["decode_ratio_to_raw"] = entry["decode_tokens_per_s"] / entry["raw_decode_tokens_per_s"]
     figures["process_peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 

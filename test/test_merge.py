@@ -68,13 +68,16 @@ def test_the_merge_changes_only_the_adapted_tensors_and_the_file_type(quant, mer
     assert LlamaCppModel(path, None, SHIPPED.prompt_style, n_threads=1).generate("Climb 2 m.").completion_tokens > 0
 
 
-def test_the_context_holds_the_prompt_then_the_program_token_by_token(merged):
-    """scripts/bench_speed.py replays these tokens: after the prompt, one token per generated piece."""
-    model = LlamaCppModel(merged, None, SHIPPED.prompt_style, n_threads=1)
-    generation = model.generate("Fly 4 m forward, then turn left 90 degrees.")
-    tokens = model.context_tokens()
-    assert generation.prompt_tokens > 0 and generation.completion_tokens > 5
-    assert model._llm.detokenize(tokens[generation.prompt_tokens:]).decode() == generation.text
+@pytest.mark.parametrize("lookup", [0, 10])
+def test_the_generation_tokens_are_the_prompt_then_the_program(merged, lookup):
+    """scripts/bench_speed.py replays these tokens; prompt lookup leaves rejected drafts behind them."""
+    model = LlamaCppModel(merged, None, SHIPPED.prompt_style, n_threads=1, prompt_lookup_tokens=lookup)
+    for instruction in ("Fly 4 m forward, then turn left 90 degrees.", "Fly a 5 m square, then climb 3 m."):
+        generation = model.generate(instruction)
+        tokens, prompt_length = model.generation_tokens(generation)
+        assert prompt_length > 0 and len(tokens) - prompt_length > 5
+        assert model._llm.detokenize(tokens[prompt_length:]).decode() == generation.text
+        assert instruction in model._llm.detokenize(tokens[:prompt_length]).decode()
 
 
 def test_the_merged_model_writes_the_programs_of_base_plus_adapter(merged):

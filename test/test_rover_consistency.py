@@ -137,6 +137,10 @@ CORRECT = [
      "gv.move(1, 0)\ngv.move(0, -1.5)\ngv.move_to(-1, -1.5)"),
     ("Drive 2 m forward, then face north.", "gv.move(2, 0)\ngv.turn_to(90)"),
     ("Face north, then drive 2 m forward.", "gv.turn_to(90)\ngv.move(2, 0)"),
+    ("Drive through the points (1, 0), (2, 0) and (3, 0).", "gv.move(3, 0)"),  # on the way, not stops
+    ("Visit the points (0, 1) and (1, 0) in any order, then come home.",
+     "gv.move_to(1, 0)\ngv.move_to(0, 1)\ngv.move_to(0, 0)"),
+    ("Go to the spot (0, 2) north of the start.", "gv.move_to(0, 2)"),  # a spot, not a list of points
 ]
 
 

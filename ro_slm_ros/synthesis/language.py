@@ -102,7 +102,7 @@ WIDE_NUMBER_WORDS = {0.5: "a half", 1.5: "one and a half", 2.5: "two and a half"
 
 def _wide(n: int | float) -> bool:
     """Whether ``n`` is a distance that only ``tasks.WIDE_DISTANCES_M`` draws (a half, or beyond 12 m)."""
-    return not float(n).is_integer() or n > 12
+    return n in WIDE_NUMBER_WORDS
 
 
 def capitalise(text: str) -> str:
