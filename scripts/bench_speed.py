@@ -182,17 +182,18 @@ def main() -> None:
 
     baseline_mb = figures["baseline_rss_mb"] = rss_mb("VmRSS")
     models = {}
-    warm_up: list[tuple[list[int], int]] = []
-    for name in (*configs, *RAW_ROWS):  # the raw rows warm up on the first node configuration's program
+    warm_up: tuple[list[int], int] | None = None  # the first program a node configuration wrote
+    for name in (*configs, *RAW_ROWS):  # the raw rows warm up on it
         before_mb = rss_mb("VmRSS")
         reset_peak_rss()
         loading = time.perf_counter()
         models[name] = loaders[name]()
         load_s = time.perf_counter() - loading
-        if name in RAW_ROWS:
-            models[name].replay(*warm_up[0])
-        else:
-            warm_up += node_task(models[name], runner, params, WARM_UP)["replays"]
+        if name not in RAW_ROWS:
+            replays = node_task(models[name], runner, params, WARM_UP)["replays"]
+            warm_up = warm_up or next(iter(replays), None)
+        elif warm_up is not None:
+            models[name].replay(*warm_up)
         figures["configs"][name].update({"file": str(models[name].model_path), "load_s": load_s,
                                          "peak_rss_mb": baseline_mb + rss_mb("VmHWM") - before_mb})
 
