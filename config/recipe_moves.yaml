@@ -48,7 +48,31 @@ stages:
     init_from: moves10
     set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
           checkpoint_every: 10, keep_checkpoints: 3, seed: 24}
+  - name: moves12
+    synth: {config: config/synth_moves8.yaml, seed: 25}
+    train: config/train_sft.yaml
+    init_from: moves11
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 25}
+  - name: moves13
+    synth: {config: config/synth_moves8.yaml, seed: 26}
+    train: config/train_sft.yaml
+    init_from: moves12
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 26}
+  - name: moves14
+    synth: {config: config/synth_moves8.yaml, seed: 27}
+    train: config/train_sft.yaml
+    init_from: moves13
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 27}
+  - name: moves15
+    synth: {config: config/synth_moves8.yaml, seed: 28}
+    train: config/train_sft.yaml
+    init_from: moves14
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 28}
 export:
-  adapters: [moves10, moves11]   # their exact mean
+  adapters: [moves14, moves15]   # their exact mean
   rank: 32
   out: model.lora.gguf

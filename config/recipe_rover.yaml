@@ -22,7 +22,31 @@ stages:
     init_from: rover9
     set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 6, val_examples: 48,
           checkpoint_every: 15, keep_checkpoints: 3, seed: 29}
+  - name: rover11
+    synth: {config: config/synth_rover3.yaml, seed: 30}
+    train: config/train_sft.yaml
+    init_from: rover10
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 6, val_examples: 48,
+          checkpoint_every: 15, keep_checkpoints: 3, seed: 30}
+  - name: rover12
+    synth: {config: config/synth_rover3.yaml, seed: 31}
+    train: config/train_sft.yaml
+    init_from: rover11
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 6, val_examples: 48,
+          checkpoint_every: 15, keep_checkpoints: 3, seed: 31}
+  - name: rover13
+    synth: {config: config/synth_rover4.yaml, seed: 32}
+    train: config/train_sft.yaml
+    init_from: rover12
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 6, val_examples: 48,
+          checkpoint_every: 15, keep_checkpoints: 3, seed: 32}
+  - name: rover14
+    synth: {config: config/synth_rover4.yaml, seed: 33}
+    train: config/train_sft.yaml
+    init_from: rover13
+    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 6, val_examples: 48,
+          checkpoint_every: 15, keep_checkpoints: 3, seed: 33}
 export:
-  adapters: [rover9, rover10]   # their exact mean: chosen on the rover dev suite
+  adapters: [rover13, rover14]   # their exact mean: chosen on the rover dev suite
   rank: 32
   out: model.lora.gguf

@@ -5,10 +5,12 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
 * distances with a unit, in digits or words ("12 m", "five metres", "2.5 meters", "one and a half
   metres", "a four-metre box"), and a bare number right after a direction word ("forward eight");
 * relative turns: a turn verb with an angle ("turn right 90", "rotate 45 degrees", "yaw left
-  four-five"), "turn around", "a quarter turn", "a half turn";
+  four-five"), "turn around", "a quarter turn", "a half turn", "an eighth of a turn";
 * slopes: "30 degrees below the horizontal", "an angle of 30 degrees from the horizontal axis";
 * absolute headings: "face east", "the nose points south-west", "heading 090", "bearing 300";
-* absolute heights: "climb to 15 m", "an altitude of 6 m", "18 m altitude";
+* absolute heights: "climb to 15 m", "bring it down to 4 m", "level off at 20 m", "an altitude of
+  6 m", "altitude to 12 m", "18 m altitude", "until you are 12 m up", and in the terse register
+  "climb to 18";
 * shapes with a side: "a 5 m square", "a triangle with 7 m sides", "a hexagon with 6 m sides", "four
   legs of 5 metres", "a 10 m by 5 m rectangle";
 * repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
@@ -71,6 +73,12 @@ _POINT = (r"(north[- ]?east|north[- ]?west|south[- ]?east|south[- ]?west|north|s
           r"(?![- ](?:north|south|east|west)\b|[- ]?(?:fence|wall|side|edge|line|axis|corner|bank|"
           r"face|end|row|gate|field|boundary|leg|lane|panel|window|door)\b)")
 # "rotated 90 degrees relative to the travel", "a square rotated by 45 degrees" describe, not command.
+# Verbs that go to a height when followed by "to" ("climb to 15 m", "bring it down to 4 m"), and
+# what after the number says it is not one ("climb to 20 m/s", "drop to 4 m below").
+_HEIGHT_VERB = (r"\b(?:climb|climbs|climbing|rise|rises|rising|ascend|ascends|ascending|descend|descends|descending"
+                r"|drop|drops|dropping|lower|lowers|sink|sinks|sinking|(?:go|goes|come|comes) (?:up|down)"
+                r"|(?:bring|take) (?:it|the drone) (?:up|down))")
+_NOT_A_HEIGHT = r"(?!\s*(?:/|per\b|below\b|more\b|higher\b|lower\b))"
 _TURN_VERB = r"\b(?:turn|turns|turning|rotate|rotates|rotating|yaw|yaws|yawing|pan|swing|sweep|spin)\b"
 _DIRECTION = (r"\b(?:forward|forwards|ahead|back|backward|backwards|up|down|left|right|north|south|east|"
               r"west|climb|rise|descend|drop|advance|sink|lower)")
@@ -347,6 +355,7 @@ def _normalize(instruction: str) -> str:
     """Lower case, numbers in digits, "m" for every metre and "deg" for every degree."""
     t = instruction.lower().replace("°", " degrees").replace("º", " degrees")
     t = re.sub("[\u2010-\u2015]", "-", t).replace("\u2019", "'")
+    t = re.sub(r"(?:^|(?<=[\s:]))(?<!,\s)\d{1,2}\)\s", "; ", t)  # list numbers "1) climb 5 m 2) ...", not "(2, 1) "
     t = re.sub(r"\b(north|south) (east|west)\b", r"\1-\2", t)
     t = re.sub(r"\b(north|south)(east|west)\b", r"\1-\2", t)
     digit = "|".join(_DIGITS)
@@ -360,6 +369,7 @@ def _normalize(instruction: str) -> str:
     t = re.sub(r"\bone(?= (?:metres?|meters?|m|degrees?|and a half)\b)", "1", t)
     words = "|".join(w for w in {**_DIGITS, **_TEENS} if w != "one")
     t = re.sub(rf"\b({words})\b", lambda m: str({**_DIGITS, **_TEENS}[m.group(1)]), t)
+    t = re.sub(r"\b100 (?:and )?(\d{1,2})\b(?![.\d])", lambda m: str(100 + int(m.group(1))), t)  # one hundred twenty
     t = re.sub(r"\ba (?:metres?|meters?) and a half\b", "1.5 m", t)
     t = re.sub(r"\bhalf a (?:metre|meter)\b", "0.5 m", t)
     t = re.sub(r"\b(\d+) and a half\b", lambda m: f"{int(m.group(1)) + 0.5:g}", t)
@@ -395,9 +405,14 @@ def _read_step(step: str) -> _Statements:
     said = _Statements()
     s = re.sub(rf"{_NUM} m for every {_NUM} m|every {_NUM} m", " ", step)  # a ratio, not a length
     s = re.sub(rf"\b(?:within|than|least|most|beyond) {_NUM} m", " ", s)  # a bound, not a move
-    s = _take(rf"\b(?:climb|climbs|climbing|rise|ascend|descend|drop|lower|sink)\s+to\s+{_DIST}", s, said.heights)
-    s = _take(rf"\b(?:altitude|height) of {_DIST}", s, said.heights)
+    s = _take(rf"{_HEIGHT_VERB}\s+(?:(?:the drone|it|back|again)\s+)?to\s+"
+              rf"(?:(?:a|an) (?:height|altitude) of\s+)?{_DIST}{_NOT_A_HEIGHT}", s, said.heights)
+    s = _take(rf"\blevel(?:s|ling|led)? (?:off|out) at {_DIST}{_NOT_A_HEIGHT}", s, said.heights)
+    s = _take(rf"\b(?:altitude|height) (?:of|to) {_DIST}", s, said.heights)
     s = _take(rf"{_DIST} (?:altitude|above (?:the )?(?:ground|home))", s, said.heights)
+    s = _take(rf"\buntil (?:you are|it is|you're) {_DIST} (?:up|high)\b", s, said.heights)
+    s = _take(rf"\b(?:climb|descend|rise|drop) to ({_NUM})\b(?! m| deg|\s*(?:times|more)\b)", s,
+              said.heights)  # terse: "climb to 18"
     s = _take(rf"({_NUM}) deg(?: angle)?(?: (?:up|down|upward|downward))? (?:above|below|from|up from|down from)"
               r" (?:the )?(?:horizontal|horizon|level)", s, said.slopes)
     headings: list[float] = []
@@ -419,6 +434,7 @@ def _read_step(step: str) -> _Statements:
               s, said.turns, group=2)
     said.turns += [180.0] * len(re.findall(r"\bturn(?:ing|s)? (?:a)?round\b|\bhalf turn\b", s))
     said.turns += [90.0] * len(re.findall(r"\bquarter turn\b", s))
+    said.turns += [45.0] * len(re.findall(r"\beighth of a turn\b", s))
     distances = re.findall(_DIST, s)
     headed = _HEADED_WORD.findall(s)
     if len(distances) == 1 and len(headed) == 1 and not _BENT.search(s):

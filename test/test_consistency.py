@@ -130,6 +130,10 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
     ("Strafe right 5 m, three times.", "aw.fly_to([0, 5, -10])", "repetition"),
     ("Turn 90 degrees twice.", "aw.set_yaw(90)", "repetition"),
     ("Climb to 15 m.", "aw.fly_to([0, 0, -12])", "height"),
+    ("Bring it down to 4 m above the ground.", "aw.fly_to([0, 0, -6])", "height"),
+    ("Level off at 20 m, then fly north 5 m.", "aw.fly_to([0, 0, -30])\naw.fly_to([5, 0, -30])", "height"),
+    ("Up 3, then climb to 18.", "aw.fly_to([0, 0, -13])\naw.fly_to([0, 0, -21])", "height"),
+    ("Make an eighth of a turn to the right.", "aw.set_yaw(90)", "turn"),
     ("Face west, then fly forward 4 m.", "aw.set_yaw(90)\naw.fly_to([0, 4, -10])", "heading"),
     ("Turn right 45 degrees.", "aw.set_yaw(90)", "turn"),
     ("Descend at 30 degrees below the horizontal for 10 m.", "aw.fly_to([7.07, 0, -2.93])", "slope"),
@@ -163,6 +167,15 @@ def test_specific_faults_are_caught(instruction, program, kind):
                                        "    aw.fly_to([p[0], p[1] + 5, p[2]])"),
     ("Turn 90 degrees twice.", "aw.set_yaw(90)\naw.set_yaw(180)"),
     ("Climb to 15 m.", "aw.fly_to([0, 0, -15])"),
+    ("Bring it down to 4 m above the ground.", "aw.fly_to([0, 0, -4])"),
+    ("Level off at 20 m, then fly north 5 m.", "aw.fly_to([0, 0, -20])\naw.fly_to([5, 0, -20])"),
+    ("Change altitude to 12 metres. Gain height until you are 14 m up.", "aw.fly_to([0, 0, -12])\naw.fly_to([0, 0, -14])"),
+    ("Up 3, then climb to 18.", "aw.fly_to([0, 0, -13])\naw.fly_to([0, 0, -18])"),
+    ("Fly north up to 5 m.", "aw.fly_to([5, 0, -10])"),  # a bound, not a height
+    ("Repeat up to 3 times: fly north 2 m.", "for i in range(3):\n    p = aw.get_drone_position()\n"
+                                             "    aw.fly_to([p[0] + 2, p[1], p[2]])"),
+    ("Make an eighth of a turn to the right.", "aw.set_yaw(45)"),
+    ("1) turn clockwise one hundred twenty degrees 2) fly 5 m north.", "aw.set_yaw(120)\naw.fly_to([5, 0, -10])"),
     ("Face west, then fly forward 4 m.", "aw.set_yaw(270)\naw.fly_to([0, -4, -10])"),
     ("Climb one and a half metres, then go forward twelve.", "aw.fly_to([0, 0, -11.5])\naw.fly_to([12, 0, -11.5])"),
     ("Heading zero-niner-zero. Forward one-two metres.", "aw.set_yaw(90)\naw.fly_to([0, 12, -10])"),
@@ -198,6 +211,8 @@ def test_numbers_in_words_and_digits_read_the_same():
     assert _normalize("one and a half metres, a metre and a half, half a metre") == "1.5 m, 1.5 m, 0.5 m"
     assert _normalize("turn 30° then forty-five degrees") == "turn 30 deg then 45 deg"
     assert _normalize("the right one, in one go") == "the right one, in one go"
+    assert _normalize("1) one hundred twenty degrees 2) a hundred and five metres") == "; 120 deg ; 105 m"
+    assert _normalize("the waypoints (2, 1) and (4, 3)") == "the waypoints (2, 1) and (4, 3)"
 
 
 def test_summary_says_how_many_and_what():

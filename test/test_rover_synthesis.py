@@ -199,3 +199,26 @@ def test_rover_mission_geometry_by_hand():
         [-1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 90.0], [0.0, 2.0, 0.0, 0.0]]
     # without a turn the multiple goes the same way: slide right 1.5 m, then half as far again
     assert plan((Scaled(Drive("body", 0, -1.5), None, 0.5),))[-1] == [0.0, -0.75, 0.0, 0.0]
+
+
+def test_rover_wording_revision_two_appears_only_where_the_config_sets_it_and_every_pair_verifies(tmp_path, rover_dataset):
+    """config/synth_rover4.yaml: legs under one verb ("go 2 m north, 2 m east"), "N rounds of",
+    short heading rules ("heading held", "nose leading"), fractions of a turn, compass moves in
+    repeated groups and three laps; the default revision draws none of them."""
+    config = SynthConfig.load(ROOT / "config/synth_rover4.yaml", {"plans": 400})
+    stats = synthesize(config, tmp_path, seed=4)
+    assert stats["verification"]["failed"] == 0
+    rows = [json.loads(line) for line in (tmp_path / "train.jsonl").read_text().splitlines()]
+    said = " ".join(row["messages"][1]["content"].lower() for row in rows)
+    for phrase in ("rounds of:", "heading held", "nose leading", "eighth", "your opening move"):
+        assert phrase in said, phrase
+    assert any("legs" in row["meta"]["form"] for row in rows)
+    assert any("for i in range(3):\n    for " in row["messages"][2]["content"] or
+               "for i in range(3):\n    x, y, yaw = gv.get_pose()" in row["messages"][2]["content"] for row in rows)
+    for row in rows:
+        source = row["messages"][2]["content"]
+        flight = rehearse(source, profile=ROVER)
+        assert flight.error is None, source
+    _, default_rows = rover_dataset
+    older = " ".join(row["messages"][1]["content"].lower() for row in default_rows)
+    assert "rounds of:" not in older and "nose leading" not in older and "your opening move" not in older

@@ -498,6 +498,87 @@ def test_wide_distances_are_drawn_only_where_the_config_sets_them_and_every_samp
         assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
 
 
+def test_heights_above_home_fly_to_that_height_and_the_checker_reads_them(tmp_path):
+    """config/synth_moves8.yaml draws heights above home ("climb to 18 m", "go back to your
+    starting altitude"): one aw.fly_to to z = -height or to the start's z, executed to the plan;
+    the consistency check reads each such instruction without a height finding."""
+    from ro_slm_ros.consistency import check_actions
+    from ro_slm_ros.synthesis.tasks import Altitude
+
+    steps = (Move("world", "up", 4, frame_stated=False), Altitude(18, climb=True), Altitude(None, climb=False))
+    assert expected_transitions(steps) == [[0.0, 0.0, -4.0, 0.0], [0.0, 0.0, -4.0, 0.0], [0.0, 0.0, 8.0, 0.0]]
+    program = compile_program(steps, moves=True)
+    assert "aw.fly_to([x, y, -18])" in program and "aw.fly_to([x, y, start[2]])" in program
+    assert verify(program, expected_transitions(steps)).ok
+    config = SynthConfig.load(ROOT / "config/synth_moves8.yaml", {"plans": 200})
+    stats = synthesize(config, tmp_path, seed=8)
+    assert stats["verification"]["failed"] == 0
+    assert stats["templates"]["forms"].get("altitude", 0) >= 5 and stats["templates"]["forms"].get("altitude-back", 0) >= 3
+    rows = read(tmp_path / "train.jsonl")
+    heights = [row for row in rows if {"altitude", "altitude-back"} & set(row["meta"].get("forms", ()))]
+    for row in heights:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+        found = [f for f in check_actions(row["messages"][1]["content"], row["meta"]["plan"]) if f.kind == "height"]
+        assert not found, (row["messages"][1]["content"], found)
+    assert any("start[2]" in row["messages"][2]["content"] for row in heights)
+    older = SynthConfig.load(ROOT / "config/synth_moves7.yaml", {"plans": 200})
+    assert "altitude" not in synthesize(older, tmp_path / "older", seed=8)["templates"]["forms"]
+
+
+def test_bearing_diagonals_and_squares_said_by_their_sense_verify(tmp_path):
+    """config/synth_moves8.yaml draws diagonals by bearing ("north-east 10 m", "forward-left 6 m")
+    and says half the square families' squares by their own sense and first leg ("clockwise from
+    north"); such a square's program lists its legs instead of deriving them from the first square's."""
+    from ro_slm_ros.synthesis.tasks import Bearing
+
+    steps = (Turn(to=90.0), Bearing("world", 45, 10), Bearing("body", 315, 4))
+    plan = expected_transitions(steps)
+    assert [round(v, 3) for v in plan[1][:2]] == [7.071, 7.071]
+    assert [round(v, 3) for v in plan[2][:2]] == [2.828, 2.828]  # forward-left while facing east: north-east
+    assert verify(compile_program(steps, moves=True), plan).ok
+    first = Square(("forward", "right", "backward", "left"), 6)
+    second = Square(("left", "backward", "right", "forward"), 6, relation="figure-8", spelled=True)
+    assert first.clockwise and not second.clockwise
+    program = compile_program((first, second), moves=True)
+    assert "legs = [(0, -6), (-6, 0), (0, 6), (6, 0)]" in program and "reversed" not in program
+    config = SynthConfig.load(ROOT / "config/synth_moves8.yaml", {"plans": 300})
+    stats = synthesize(config, tmp_path, seed=9)
+    assert stats["verification"]["failed"] == 0 and stats["templates"]["forms"].get("diagonal-bearing", 0) >= 5
+    rows = read(tmp_path / "train.jsonl")
+    said = [row["messages"][1]["content"] for row in rows if row["meta"]["family"] not in ("simple", "compositional")]
+    assert any(re.search(r"(?:clockwise|anticlockwise) from (?:north|east|south|west)", text) for text in said)
+    assert any("north-east" in row["messages"][1]["content"] and "math.radians(45)" in row["messages"][2]["content"]
+               for row in rows)
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+
+
+def test_wording_revision_two_mends_the_faults_of_revision_one():
+    """Revision 2 keeps a wide distance's half in the N-metre form, drops the bare terse turn that
+    reads like a strafe and may give a heading as a three-digit bearing; revision 1 (the earlier
+    datasets) keeps its texts."""
+    from ro_slm_ros.synthesis.language import Composer
+
+    def said(revision, draw, n=300):
+        composer = Composer(random.Random(2), terse_share=1.0, revision=revision)
+        composer._terse = True
+        return {draw(composer) for _ in range(n)}
+
+    assert said(1, lambda c: c.length_adjective(2.5)) & {"2-meter", "two-metre", "2-metre", "two-meter"}
+    assert said(2, lambda c: c.length_adjective(2.5)) == {"2.5-meter", "2.5-metre", "2.5 m", "2.5-m"}
+    assert "right 15" in said(1, lambda c: c._terse_turn(Turn(by=15))[0])
+    assert "right 15" not in said(2, lambda c: c._terse_turn(Turn(by=15))[0])
+    bearings = said(2, lambda c: c.c_turn(Turn(to=90.0, as_heading_number=True))[0])
+    assert {"turn to bearing 090", "heading 090"} <= bearings
+    assert not any("090" in text for text in said(1, lambda c: c.c_turn(Turn(to=90.0, as_heading_number=True))[0]))
+    assert {"a quarter turn left", "an eighth of a turn right"} <= said(2, lambda c: c.c_turn(Turn(by=-90))[0]) | \
+        said(2, lambda c: c.c_turn(Turn(by=45))[0])
+    pair = Repeat((Move("body", "forward", 4), Turn(by=90)), 4, scoped=True)
+    groups = said(2, lambda c: c.c_repeat(pair, None)[0])
+    assert any(text.endswith(("; do the pair four times", "; do the pair 4 times")) for text in groups)
+    assert any(text.startswith("four rounds of: ") for text in groups)
+
+
 def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_order():
     from ro_slm_ros.synthesis.language import Composer
     sampler = TaskSampler(SamplerConfig(composition_steps={8: 1.0}), random.Random(4))

@@ -390,14 +390,14 @@ def test_the_recipes_resolve():
     text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
     shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
-    assert shipped.prompt_style == "moves" and "moves10 + moves11 -> export/model.lora.gguf" in recipe.describe(
+    assert shipped.prompt_style == "moves" and "moves14 + moves15 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_moves.yaml")  # the mean of its last two stages
     mean45 = recipe.load_recipe(config / "recipe_moves_mean45.yaml")  # what made its start adapter
     assert "moves4 + moves5 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean45.yaml")
     mean23 = recipe.load_recipe(config / "recipe_moves_mean23.yaml")  # and that one's
     assert "moves2 + moves3 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean23.yaml")
     rover = recipe.load_recipe(config / "recipe_rover.yaml")  # make model-rover
-    assert rover.profile == "rover" and "rover9 + rover10 -> export/model.lora.gguf" in recipe.describe(
+    assert rover.profile == "rover" and "rover13 + rover14 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_rover.yaml")
     assert (config.parent / rover.stages[0]["set"]["init_adapter"]).is_file()
     before = recipe.load_recipe(config / "recipe_rover78.yaml")  # what made the rover recipe's start adapter

@@ -10,8 +10,8 @@ from __future__ import annotations
 import random
 from dataclasses import replace
 
-from .tasks import (COMPASS, POLYGON_NAMES, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step,
-                    TakeOff, TaskSpec, Turn)
+from .tasks import (COMPASS, POLYGON_NAMES, Again, Altitude, Bearing, Land, Move, Offset, Repeat, Retrace, Return,
+                    Shape, Square, Step, TakeOff, TaskSpec, Turn)
 
 NUMBER_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
                 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 30: "thirty", 45: "forty-five",
@@ -89,6 +89,18 @@ COMPOSED_RULE_PURPOSES = {"travel": ("so the camera looks ahead", "so that the c
                                        "so that the camera looks back along the path"),
                           "inside": ("so the camera faces sideways into the square", "so the camera looks at the inner area",
                                      "so its camera faces the area being examined")}
+# Diagonals in the body frame by their bearing clockwise from the nose: (short, long) names.
+BODY_DIAGONALS = {45: ("forward-right", "forward and to the right"), 135: ("back-right", "backward and to the right"),
+                  225: ("back-left", "backward and to the left"), 315: ("forward-left", "forward and to the left")}
+# Heading rules as operators say them of a square they name by its sense ("clockwise from north").
+OPERATOR_SQUARE_RULES = {
+    "travel": ("nose along every leg", "facing the way you fly", "facing your direction of travel", "nose first",
+               "turning to face each leg"),
+    "opposite": ("tail first", "tail leading on every leg", "facing backwards along each leg",
+                 "flying backwards on every leg"),
+    "inside": ("facing the centre", "nose pointing into the square", "facing the middle of the square",
+               "looking in at the centre"),
+    "none": ("heading held", "without turning", "holding your heading", "keeping the heading fixed")}
 SAME_RULE_AGAIN = (" with the same heading behaviour as the first", ", keeping the same orientation rule as before",
                    " in the same manner as the first square", " to examine the same area in the same way")
 SQUARE_PURPOSES = ("to cover the whole area", "to scan around {thing}", "to survey the section",
@@ -110,8 +122,19 @@ def capitalise(text: str) -> str:
 
 
 class Realiser:
-    def __init__(self, rng: random.Random):
+    """``revision`` 2 mends the wording faults of revision 1 and adds operator forms (each changes
+    the texts drawn, so revision 1 keeps the earlier datasets' bytes). Mended: the N-metre form
+    keeps a half ("a 2.5-metre move", not "a 2-metre move"), half a metre is offered once in
+    digits, and the terse register (``Composer``) no longer says a turn as a bare "right 15", which
+    reads like a strafe. Added (``Composer``): headings as three-digit bearings ("bearing 090"),
+    fractions of a turn ("an eighth of a turn right"), a count after a group ("...; do that four
+    times", "three rounds of: ..."), a slope's distance after its angle ("..., 10 m of travel"),
+    simultaneous moves in any axis order and with a verb per axis, a leading "before ...", and
+    "start by ..., end by ..., and in between ..."."""
+
+    def __init__(self, rng: random.Random, revision: int = 1):
         self.rng = rng
+        self.revision = revision
 
     def pick(self, options):
         return self.rng.choice(options)
@@ -141,12 +164,16 @@ class Realiser:
         metres", "half a metre", "twenty metres"."""
         unit = self.pick(("meters", "metres", "m"))
         if n == 0.5:
+            if self.revision >= 2:
+                return self.pick(("0.5 m", "half a metre", "half a meter", f"0.5 {unit if unit != 'm' else 'metres'}"))
             return self.pick(("0.5 m", "half a metre", "half a meter", f"0.5 {unit}"))
         if unit == "m" or self.chance(0.5):
             return f"{n:g} {unit}"
         return f"{WIDE_NUMBER_WORDS[n]} {unit}"
 
-    def length_adjective(self, n: int) -> str:
+    def length_adjective(self, n: int | float) -> str:
+        if self.revision >= 2 and n != int(n):
+            return self.pick((f"{n:g}-meter", f"{n:g}-metre", f"{n:g} m", f"{n:g}-m"))
         return self.pick((f"{self.number(n)}-meter", f"{self.number(n)}-metre", f"{n} m", f"{n}-m"))
 
     def degrees(self, n: float) -> str:
@@ -438,6 +465,57 @@ class Realiser:
                 parts.append(f"for the {name} square, {self.heading_rule(square.heading)}")
         return parts[0] + ". " + ". ".join(capitalise(p) for p in parts[1:])
 
+    # squares as operators say them (Square.spelled) ----------------------------------------------
+    def _sense(self, square: Square) -> str:
+        return "clockwise" if square.clockwise else self.pick(("counter-clockwise", "anticlockwise", "counterclockwise"))
+
+    def _operator_rule(self, rule: str) -> str:
+        return self.pick(OPERATOR_SQUARE_RULES[rule])
+
+    def spelled_square(self, square: Square, previous: Square | None, held: float | None) -> str:
+        """"fly a 6 m square clockwise from north, nose along every leg"; a second square "a second
+        6 m square counter-clockwise from west" or by its legs (the sentence joiner says "then")."""
+        adj, wise, start = self.length_adjective(square.side), self._sense(square), COMPASS[square.legs[0]]
+        dirs = [COMPASS[leg] for leg in square.legs]
+        a = "an" if adj.startswith(("8", "11", "18", "eight", "eleven", "eighteen")) else "a"
+        if previous is None:
+            text = self.pick((f"fly {a} {adj} square {wise} from {start}", f"{adj} square, {wise}, starting {start}",
+                              f"fly a square with sides of {self.length(square.side)}, {wise}, first leg {start}",
+                              f"fly {a} {adj} square going {dirs[0]}, {dirs[1]}, {dirs[2]} and {dirs[3]}",
+                              f"fly {a} {adj} square: {', '.join(dirs)}"))
+        else:
+            lead = self.pick(("a second", "another"))
+            options = [f"{lead} {adj} square {wise} from {start}",
+                       f"{lead} {adj} square going {dirs[0]}, {dirs[1]}, {dirs[2]} and {dirs[3]}"]
+            if square.side == previous.side:
+                options += [f"the second one {wise} from {start}", f"the second square {', '.join(dirs)}",
+                            f"fly it again going {dirs[0]}, {dirs[1]}, {dirs[2]}, {dirs[3]}"]
+            text = self.pick(options)
+        if held is not None:
+            return text + self.pick((f", facing {HEADING_NAMES[held]} throughout", f", nose held {HEADING_NAMES[held]}"))
+        changed = previous is not None and previous.heading != square.heading
+        if square.heading != "none" or changed or self.chance(0.6):
+            text += f", {self._operator_rule(square.heading)}"
+        return text
+
+    def spelled_figure8(self, first: Square, second: Square) -> str:
+        """"figure-eight of two 6 m squares through the start: the first clockwise from north, the
+        second counter-clockwise from west"."""
+        adj = self.length_adjective(first.side)
+        said = [f"{self._sense(sq)} from {COMPASS[sq.legs[0]]}" if self.chance(0.7)
+                else ", ".join(COMPASS[leg] for leg in sq.legs) for sq in (first, second)]
+        text = self.pick((f"fly a figure-eight of two {adj} squares through the start: the first {said[0]}; the second {said[1]}",
+                          f"figure-8, {adj} squares, crossing where you are now: first {said[0]}; then {said[1]}",
+                          f"two {adj} squares forming a figure 8 through the start, first {said[0]}; then {said[1]}",
+                          f"fly a figure-eight made of two {adj} squares whose corners touch at your start point: "
+                          f"the first {said[0]}; the second {said[1]}"))
+        if first.heading == second.heading:
+            if first.heading != "none" or self.chance(0.6):
+                text += f"; {self._operator_rule(first.heading)}"
+        else:
+            text += f"; the first {self._operator_rule(first.heading)}, the second {self._operator_rule(second.heading)}"
+        return text
+
     # whole instructions ------------------------------------------------------------------------
     def _pieces(self, spec: TaskSpec, scenario: str | None) -> list[tuple[str, str]]:
         """(kind, text) per step group: "simple" clauses are joined later, "sentence" ones stand alone."""
@@ -450,7 +528,12 @@ class Realiser:
         while index < len(steps):
             step = steps[index]
             if isinstance(step, Square):
-                if step.relation == "figure-8":
+                if step.spelled and step.relation == "figure-8":
+                    pieces[-1] = ("sentence", self.spelled_figure8(previous_square, step))
+                elif step.spelled:
+                    pieces.append(("sentence", self.spelled_square(
+                        step, previous_square if step.relation else None, spec.held_heading)))
+                elif step.relation == "figure-8":
                     pieces[-1] = ("sentence", self.figure8(previous_square, step))
                 elif step.relation and previous_square is not None:
                     pieces.append(("sentence", self.related_square(step, previous_square, rule_deferred)))
@@ -582,8 +665,8 @@ class Composer(Realiser):
 
     TERSE_STEP = 0.8
 
-    def __init__(self, rng: random.Random, terse_share: float = 0.0):
-        super().__init__(rng)
+    def __init__(self, rng: random.Random, terse_share: float = 0.0, revision: int = 1):
+        super().__init__(rng, revision)
         self.terse_share = terse_share
         self._terse = False
 
@@ -629,8 +712,10 @@ class Composer(Realiser):
         """"yaw right 40", "left 90"."""
         side = "right" if turn.by > 0 else "left"
         n = f"{abs(turn.by):g}"
-        return self._t([(f"tt{i}", t) for i, t in enumerate((
-            f"yaw {side} {n}", f"turn {side} {n}", f"{side} {n}", f"rotate {side} {n}"))])
+        forms = list(enumerate((f"yaw {side} {n}", f"turn {side} {n}", f"{side} {n}", f"rotate {side} {n}")))
+        if self.revision >= 2:  # a bare "right 15" is also the terse 15 m strafe
+            del forms[2]
+        return self._t([(f"tt{i}", t) for i, t in forms])
 
     # clauses per step -------------------------------------------------------------------------
     def c_move(self, move: Move) -> tuple[str, str]:
@@ -698,6 +783,10 @@ class Composer(Realiser):
             f"{'climb' if up else 'dive'} at an angle of {angle} {toward}, covering {d} along the slope",
             f"move {d} {toward} at {angle} {'upward' if up else 'downward'} from the horizontal",
         ]
+        if self.revision >= 2:
+            options += [f"{'climb' if up else 'descend'} {toward} at {angle} {above} the horizontal, {d} of travel",
+                        f"{'climb' if up else 'descend'} at {angle} {above} level while moving {where}, {d} along the path",
+                        f"fly {where} on a {int(move.angle)}-degree {'climb' if up else 'descent'}, {d} of travel"]
         text, tid = self._t(list(enumerate(options)))
         tid = f"s{tid}"
         if move.frame == "body" and self.chance(0.35):
@@ -714,9 +803,15 @@ class Composer(Realiser):
                 parts.append(f"{self.length(abs(value))} {plus if value > 0 else minus}")
         if offset.up:
             parts.append(f"{self.length(abs(offset.up))} {'up' if offset.up > 0 else 'down'}")
-        listed = parts[0] if len(parts) == 1 else (", ".join(parts[:-1]) + f" and {parts[-1]}")
-        together = self.pick(("at the same time", "simultaneously", "all at once", "in a single straight move",
-                              "in one straight line", "as one diagonal move", "in one go"))
+        said = list(parts)
+        if self.revision >= 2 and len(said) > 1 and self.chance(0.4):
+            self.rng.shuffle(said)
+        listed = said[0] if len(said) == 1 else (", ".join(said[:-1]) + f" and {said[-1]}")
+        markers = ("at the same time", "simultaneously", "all at once", "in a single straight move",
+                   "in one straight line", "as one diagonal move", "in one go")
+        if self.revision >= 2:
+            markers += ("together", "as one move", "in one motion")
+        together = self.pick(markers)
         options = [f"fly {listed} {together}", f"move {listed} {together}", f"{together}, fly {listed}",
                    f"fly straight to the point {listed} of where you are", f"go diagonally {listed}",
                    f"make one straight move of {listed}", f"fly diagonally: {listed}, {together}"]
@@ -726,6 +821,9 @@ class Composer(Realiser):
             verb = "climbing" if offset.up > 0 else "descending"
             options += [f"fly {horizontal} while {verb} {rise}, in one straight line",
                         f"{'climb' if offset.up > 0 else 'descend'} {rise} as you fly {horizontal}, {together}"]
+        if self.revision >= 2 and len(said) == 2:
+            options += [f"fly {said[0]} and, {together}, {said[1]}", f"one move: {said[0]} while going {said[1]}",
+                        f"go {said[0]} and {said[1]} {together}"]
         text, tid = self._t(list(enumerate(options)))
         tid = f"o{offset.axes}.{tid}"
         if not world and self.chance(0.4):
@@ -748,9 +846,13 @@ class Composer(Realiser):
         if turn.to is not None:
             if turn.as_heading_number:
                 deg = f"{turn.to:g}"
-                return self._t([(f"hn{i}", t) for i, t in enumerate((
-                    f"turn to heading {deg}", f"set the heading to {deg} degrees", f"yaw to {deg}°",
-                    f"rotate to a heading of {deg} degrees"))])
+                forms = (f"turn to heading {deg}", f"set the heading to {deg} degrees", f"yaw to {deg}°",
+                         f"rotate to a heading of {deg} degrees")
+                if self.revision >= 2:
+                    bearing = f"{int(turn.to):03d}"
+                    forms += (f"turn to bearing {bearing}", f"set heading {bearing}", f"come to heading {bearing}",
+                              f"heading {bearing}")
+                return self._t([(f"hn{i}", t) for i, t in enumerate(forms)])
             name = COMPASS_POINTS[turn.to]
             return self._t([(f"h{i}", t) for i, t in enumerate((
                 f"face {name}", f"turn to face {name}", f"point the nose {name}", f"yaw until you face {name}",
@@ -770,6 +872,11 @@ class Composer(Realiser):
             options += [f"make a quarter turn to the {side}", f"turn 90 {side}"]
         if amount == 180:
             options += ["turn around", "do a half turn", "spin round to face the other way"]
+        if self.revision >= 2:
+            fraction = {45: "an eighth of a turn", 90: "a quarter turn", 180: "a half turn"}.get(amount)
+            if fraction:
+                options += [f"{fraction} {side}", f"{fraction} {spin}"] + \
+                    ([f"make {fraction} to the {side}"] if amount != 90 else [])
         text, tid = self._t(list(enumerate(options)))
         return text, f"t{tid}"
 
@@ -868,6 +975,8 @@ class Composer(Realiser):
             else:
                 options = [f"repeat {t}: {body}", f"do the following {t}: {body}", f"{t} in a row: {body}",
                            f"{body}; fly {group} {t} in all", f"{t} over: {body}"]
+                if self.revision >= 2:  # the count after the group, naming it so that its scope is clear
+                    options += [f"{body}; do {group} {t}", f"{self.number(n)} rounds of: {body}"]
             text, tid = self._t(list(enumerate(options)))
             return text, f"rep.{repeat.wording}.s{tid}({ids})"
         if repeat.wording == "again":
@@ -895,8 +1004,8 @@ class Composer(Realiser):
         if isinstance(step, Turn):
             order = [i for i, s in enumerate(steps) if isinstance(s, Turn)].index(index)
             return f"the {ORDINALS[order]} turn", "turn"
-        if isinstance(step, (Move, Offset)) and self.chance(0.6):
-            order = [i for i, s in enumerate(steps) if isinstance(s, (Move, Offset))].index(index)
+        if isinstance(step, (Move, Offset, Bearing, Altitude)) and self.chance(0.6):
+            order = [i for i, s in enumerate(steps) if isinstance(s, (Move, Offset, Bearing, Altitude))].index(index)
             return f"the {ORDINALS[order]} move", "move"
         if isinstance(step, Shape) and [s.kind for s in steps if isinstance(s, Shape)].count(step.kind) == 1 \
                 and self.chance(0.6):
@@ -920,7 +1029,7 @@ class Composer(Realiser):
             return text, f"ret.{tid}"
         ref, rid = self._step_ref(ret.target, steps)
         gerund = None
-        if isinstance(steps[ret.target], (Move, Offset)):
+        if isinstance(steps[ret.target], (Move, Offset, Bearing)):
             gerund = self._gerund(self.clause_of(steps[ret.target], None)[0])
         options = [f"go back to where you were after {ref}", f"return to the point reached after {ref}",
                    f"fly straight back to the end of {ref}"]
@@ -947,6 +1056,52 @@ class Composer(Realiser):
         text, tid = self._t(list(enumerate(options)))
         return text, f"retr.{int(retrace.everything)}.{tid}"
 
+    def c_bearing(self, move: Bearing) -> tuple[str, str]:
+        """"fly north-east 10 m", "move diagonally forward and to the left, 8 m, at 45 degrees"."""
+        if move.frame == "world":
+            name = COMPASS_POINTS[float(move.bearing)]
+            if self._terse_step():
+                return f"{name} {self.bare_number(move.distance)}", "tbe"
+            d = self.length(move.distance)
+            return self._t([(f"bew{i}", t) for i, t in enumerate((
+                f"fly {name} {d}", f"fly {d} {name}", f"head {name} for {d}", f"go {d} to the {name}",
+                f"move diagonally {name}, {d}", f"{d} {name}", f"travel {d} due {name}"))])
+        short, long = BODY_DIAGONALS[move.bearing]
+        d = self.length(move.distance)
+        return self._t([(f"beb{i}", t) for i, t in enumerate((
+            f"fly {d} diagonally {long}", f"move diagonally {long}, {d}, at 45 degrees between the two",
+            f"go {short} at 45° for {d}", f"fly {short} {d}", f"slide {d} diagonally {long}",
+            f"head {d} {short}, halfway between the two directions"))])
+
+    def c_altitude(self, altitude: Altitude) -> tuple[str, str]:
+        up = altitude.climb
+        if altitude.height is None:
+            back = "back up" if up else "back down"
+            verb = "climb" if up else "descend"
+            return self._t([(f"altb{i}", t) for i, t in enumerate((
+                f"{verb} back to the height you began at", "return to your starting altitude",
+                f"go {back} to your original height", f"come {back} to the starting height",
+                "get back to the altitude you started at", f"{verb} back to the height you started from",
+                f"{'rise' if up else 'drop'} back to where you were vertically at the start"))])
+        h = altitude.height
+        if self._terse_step():
+            n = self.bare_number(h)
+            return self._t([(f"talt{i}", t) for i, t in enumerate(
+                (f"climb to {n}", f"rise to {n}") if up else (f"descend to {n}", f"drop to {n}"))])
+        d = self.length(h)
+        neutral = [f"go to an altitude of {d}", f"change altitude to {d}", f"level off at {d}",
+                   f"fly to a height of {d} above the ground", f"move to {d} altitude"]
+        if up:
+            options = [f"climb to {d}", f"rise to {d}", f"go up to an altitude of {d}",
+                       f"take the drone up to {d} above the ground", f"ascend to a height of {d}",
+                       f"gain height until you are {d} up", f"climb until you are {d} above home"]
+        else:
+            options = [f"descend to {d}", f"drop to {d} altitude", f"come down to {d} above the ground",
+                       f"bring it down to an altitude of {d}", f"sink to a height of {d}",
+                       f"lower the drone to {d}", f"descend until you are {d} above home"]
+        text, tid = self._t(list(enumerate(options + neutral)))
+        return text, f"alt{tid}"
+
     def clause_of(self, step: Step, ctx: tuple[tuple[Step, ...], int] | None) -> tuple[str, str]:
         steps, index = ctx if ctx else ((), 0)
         previous = steps[index - 1] if ctx and index else None
@@ -971,6 +1126,10 @@ class Composer(Realiser):
             return self.c_return(step, steps, index)
         if isinstance(step, Retrace):
             return self.c_retrace(step)
+        if isinstance(step, Altitude):
+            return self.c_altitude(step)
+        if isinstance(step, Bearing):
+            return self.c_bearing(step)
         raise TypeError(step)
 
     # joining -----------------------------------------------------------------------------------
@@ -1048,6 +1207,15 @@ class Composer(Realiser):
             if tail:
                 text = text + f". {self.pick(('After that', 'Then', 'Next', 'Once done'))}, " + "; then ".join(tail)
             return text, f"{form}.{int(bool(head))}{int(bool(tail))}", True
+        if reorder_ok and self.revision >= 2 and n >= 2 and self.chance(0.12):
+            gerund_b = self._gerund(clauses[1])
+            if n == 2 and gerund_b and "," not in clauses[1]:
+                lead = self.pick(("before", "prior to"))
+                return f"{lead} {gerund_b}, {clauses[0]}", "lead-before", True
+            first, last = self._gerund(clauses[0]), self._gerund(clauses[-1])
+            if n >= 3 and first and last and not any(ch in c for c in clauses for ch in ",:;"):
+                middle = ", then ".join(clauses[1:-1])
+                return f"start by {first}, end by {last}, and in between {middle}", "start-end", True
         if n >= 2 and self.chance(0.12):
             gerund_b = self._gerund(clauses[1])
             if gerund_b and n == 2 and "," not in clauses[1]:
@@ -1066,7 +1234,8 @@ class Composer(Realiser):
             clauses.append(text)
             ids.append(tid)
         refers = any(isinstance(s, (Return, Retrace, Again)) or (isinstance(s, Repeat) and s.wording == "again")
-                     or (isinstance(s, Turn) and s.back) for s in spec.steps)
+                     or (isinstance(s, Turn) and s.back) or (isinstance(s, Altitude) and s.height is None)
+                     for s in spec.steps)
         text, order, reordered = self._ordered(clauses, not refers)
         lead, end, wid = self.pick(WRAPPERS)
         if (lead or end) and ("." in text or text[:1].isdigit() or text.startswith("step ")):

@@ -26,8 +26,8 @@ from ..contract import NOISELESS_EPSILON
 from ..profiles import DRONE, RobotProfile
 from ..prompt import program_text
 from ..rehearsal import rehearse
-from .tasks import (OPPOSITE, Again, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square, Step, TakeOff,
-                    TaskSpec, Turn, square_leg_headings)
+from .tasks import (OPPOSITE, Again, Altitude, Bearing, Land, Move, Offset, Repeat, Retrace, Return, Shape, Square,
+                    Step, TakeOff, TaskSpec, Turn, square_leg_headings)
 
 YAW = "yaw = math.radians(aw.get_yaw())"
 START_YAW = "yaw0"  # the heading read before the first step, for a turn back to it
@@ -178,7 +178,7 @@ def _square_lines(square: Square, previous: Square | None, moves: bool) -> list[
         if moves:
             return [f"for forward, right in [{table}]:", "    aw.move(forward, right, 0)"]
         return [YAW, "up = 0", f"for forward, right in [{table}]:", f"    {POSITION}", f"    {BODY_TARGET}"]
-    relation = _relation(square, previous) if previous is not None else None
+    relation = _relation(square, previous) if previous is not None and not square.spelled else None
     if relation in LEGS_FROM_PREVIOUS:
         lines = [LEGS_FROM_PREVIOUS[relation]] if LEGS_FROM_PREVIOUS[relation] else []
     else:
@@ -227,6 +227,10 @@ def describe(step: Step) -> str:
         return "back the way it came: steps " + ", ".join(str(i + 1) for i in step.moves)
     if isinstance(step, Again):
         return f"step {step.index + 1} again"
+    if isinstance(step, Bearing):
+        return f"move {step.distance:g} m at bearing {step.bearing} in the {step.frame} frame"
+    if isinstance(step, Altitude):
+        return "back to the start height" if step.height is None else f"to {step.height:g} m above home"
     rule = {"none": "", "travel": ", facing the direction of travel", "opposite": ", facing backward",
             "inside": ", facing the inside", "turn-right": ", turning right at corners",
             "turn-left": ", turning left at corners"}[step.heading]
@@ -245,6 +249,8 @@ def _points_needed(steps: tuple[Step, ...]) -> set[int | None]:
             needed.add(step.target)
         elif isinstance(step, Retrace):
             needed.update(index - 1 if index else None for index in step.moves)
+        elif isinstance(step, Altitude) and step.height is None:
+            needed.add(None)
     return needed
 
 
@@ -278,6 +284,15 @@ def compile_program(steps: tuple[Step, ...], comments: bool = False, moves: bool
             return [f"aw.fly_to({_point_name(step.target)})"]
         if isinstance(step, Retrace):
             return [f"aw.fly_to({_point_name(index - 1 if index else None)})" for index in step.moves]
+        if isinstance(step, Bearing):
+            north = f"{step.distance:g} * math.cos(math.radians({step.bearing}))"
+            east = f"{step.distance:g} * math.sin(math.radians({step.bearing}))"
+            if step.frame == "world":
+                return [POSITION, f"aw.fly_to([x + {north}, y + {east}, z])"]
+            return _body_lines(north, east, "0", moves)
+        if isinstance(step, Altitude):  # NED: the height above home is -z
+            z = f"{_point_name(None)}[2]" if step.height is None else f"{-step.height:g}"
+            return [POSITION, f"aw.fly_to([x, y, {z}])"]
         lines = _square_lines(step, previous_square, moves)
         if step.frame == "world":
             previous_square = step
@@ -327,6 +342,10 @@ def table_entries(steps: tuple[Step, ...]) -> list[str]:
             return [_entry("land")]
         if isinstance(step, Turn) and step.back == "start":
             raise ValueError("the table style has no row for a turn back to the start heading")
+        if isinstance(step, Altitude):
+            raise ValueError("the table style has no row for a height above home")
+        if isinstance(step, Bearing):
+            raise ValueError("the table style has no row for a move along a bearing")
         if isinstance(step, Turn):
             return [_entry("face", _heading(step.to))] if step.to is not None else [_entry("turn", f"{step.by:g}")]
         if isinstance(step, Move):

@@ -399,6 +399,10 @@ class RoverSamplerConfig:
         "detour": 0.05, "return": 0.06})
     distances_m: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0)
     turns_deg: tuple[float, ...] = (45.0, 90.0, 90.0, 135.0, 180.0)
+    # what a repeated group is drawn from ("world" adds compass moves) and how many laps a
+    # repeated shape makes; the defaults draw what was drawn before these were settings
+    repeat_kinds: tuple[str, ...] = ("body", "body", "turn")
+    lap_counts: tuple[int, ...] = (2,)
 
 
 def _weighted(rng: random.Random, table: dict):
@@ -444,8 +448,10 @@ class RoverSampler:
             return self.course()
         if kind == "repeat":
             if rng.random() < 0.2:  # laps of a shape
-                return Repeat((self.shape() if rng.random() < 0.5 else self.course(laps=True),), 2)
-            inner = tuple(self.step(rng.choice(("body", "body", "turn"))) for _ in range(rng.choice((1, 1, 2))))
+                laps = self.config.lap_counts
+                return Repeat((self.shape() if rng.random() < 0.5 else self.course(laps=True),),
+                              rng.choice(laps) if len(laps) > 1 else laps[0])
+            inner = tuple(self.step(rng.choice(self.config.repeat_kinds)) for _ in range(rng.choice((1, 1, 2))))
             if len(inner) == 2 and all(isinstance(s, Turn) for s in inner):
                 inner = (self.step("body"), inner[0])
             again = len(inner) == 1 and rng.random() < 0.3
@@ -520,6 +526,15 @@ class RoverSampler:
         turn = Turn(by=rng.choice((1, -1)) * rng.choice((90.0, 90.0, 45.0, 180.0))) if rng.random() < 0.6 else None
         return Scaled(drive, turn, factor)
 
+    def legs(self) -> list[Drive]:
+        """Two or three compass legs in a row, each in a new direction ("go 2 m north, 1 m east")."""
+        out, previous = [], None
+        for _ in range(self.rng.choice((2, 2, 3))):
+            previous = self.rng.choice([c for c in CARDINAL if c != previous])
+            heading, d = math.radians(COMPASS[previous]), self.distance()
+            out.append(Drive("world", _r(d * math.cos(heading)), _r(d * math.sin(heading))))
+        return out
+
     def undo(self, steps: list[Step]) -> Step | None:
         """A retrace of the body moves that end ``steps`` (no turn among them), or a face-back after
         a move; None where neither fits."""
@@ -584,6 +599,9 @@ class RoverSampler:
             last = index == count - 1
             kind = _weighted(self.rng, {k: self.config.kinds[k] for k in kinds}) if not (last and index and
                       self.rng.random() < 4 * self.config.kinds["return"]) else "return"
+            if kind == "legs":
+                steps += self.legs()
+                continue
             step = self.step(kind)
             if isinstance(step, Turn) and step.to is not None and steps and isinstance(steps[-1], Turn):
                 continue  # two turns in a row that a heading name could fold into one
@@ -670,6 +688,13 @@ RETRACE_ALL = (("retrace your path back to the start", "k9"), ("undo every move,
                ("retrace all of those moves", "k11"))
 FACE_BACK = (("face back the way you came", "q1"), ("turn to face where you came from", "q2"),
              ("look back along the way you came", "q3"))
+# Revision 2's shorter rule words ("heading held", "nose leading").
+COURSE_RULE_WORDS_ADDED = {
+    "hold": (("heading held", "hh"), ("holding heading", "hg"), ("with no rotation at all", "nr")),
+    "travel": (("nose leading", "nl"), ("facing along every side", "fa")),
+    "tail": (("back end leading", "bl"),),
+    "inward": (("nose to the middle", "nm"),),
+    "outward": (("nose pointing out", "no"),)}
 COURSE_RULE_WORDS = {
     "hold": (("without turning", "h"), ("keeping the heading", "k"), ("on the odom axes without rotating", "o"),
              ("sliding, never turning", "s")),
@@ -691,8 +716,18 @@ class RoverWording:
     """Operator wordings of a rover spec, from independent parts; each call returns
     (text, form id, tags), the form id naming the wrapper, the ordering form and each clause's template."""
 
-    def __init__(self, rng: random.Random):
+    def __init__(self, rng: random.Random, revision: int = 1):
+        """``revision`` 2 adds operator forms (revision 1 keeps the earlier datasets' texts): compass
+        legs under one verb ("go 2 m north, 2 m east, then 1 m south") or as bare
+        sentences ("North 1. East 3."), counts ("three rounds of: ...", "..., twice over"), short
+        heading rules ("heading held", "nose leading"), fractions
+        of a turn, "together" for two axes, and "your opening move / closing move" orders."""
         self.rng = rng
+        self.revision = revision
+
+    def _pick(self, base: tuple, added: tuple) -> tuple:
+        """A choice among ``base``, and from revision 2 among ``added`` too."""
+        return self.rng.choice(base + added if self.revision >= 2 else base)
 
     def number(self, value: float, terse: bool = False) -> str:
         rng = self.rng
@@ -721,7 +756,8 @@ class RoverWording:
         if isinstance(step, Drive):
             if step.frame == "body":
                 if step.a and step.b:
-                    text, form = rng.choice(TWO_AXIS_BODY)
+                    text, form = self._pick(TWO_AXIS_BODY, (("{f} {fd} and {s} {sd} together", "t7"),
+                                                            ("drive {fd} {f} and {sd} {s}, both at once", "t8")))
                     return text.format(f=self.number(abs(step.a)), fd="forward" if step.a > 0 else "back",
                                        s=self.number(abs(step.b)), sd="left" if step.b > 0 else "right") \
                         + rng.choice(BODY_FRAME), form
@@ -756,6 +792,11 @@ class RoverWording:
                 part = "a quarter turn" if abs(step.by) == 90 else "a half turn"
                 return rng.choice(((f"make {part} to the {'left' if step.by > 0 else 'right'}", "tq1"),
                                    (f"rotate {'anticlockwise' if step.by > 0 else 'clockwise'} {part}", "tq2")))
+            if self.revision >= 2 and abs(step.by) in (45, 180) and rng.random() < 0.25:
+                side = "left" if step.by > 0 else "right"
+                return rng.choice(((f"one eighth turn {side}", "te1"), (f"an eighth of a turn to the {side}", "te2"))
+                                  if abs(step.by) == 45 else ((f"about-face to the {side}", "te3"),
+                                                              (f"half turn to the {side}", "te4")))
             if rng.random() < 0.12:
                 return f"{'left' if step.by > 0 else 'right'} {_num(abs(step.by))}", "xt"
             text, form = rng.choice(TURN_LEFT if step.by > 0 else TURN_RIGHT)
@@ -820,8 +861,8 @@ class RoverWording:
         verb = rng.choice(("drive", "trace", "do", "drive around"))
         if shape.slide:
             directions = _slide_directions(shape)
-            hold = rng.choice(("without turning", "keeping your heading", "holding the current heading",
-                               "without rotating"))
+            hold = self._pick(("without turning", "keeping your heading", "holding the current heading",
+                               "without rotating"), ("heading held", "with no rotation at all"))
             return (f"{verb} {name} {hold}, going {directions}", f"{form}-slide"
                     ) if rng.random() < 0.6 else (f"{hold}, {verb} {name}: {directions}", f"{form}-slide2")
         sense, sense_form = rng.choice(SENSE_WORDS[shape.sense])
@@ -853,7 +894,7 @@ class RoverWording:
         if not all(h % 45 == 0 for h in headings) or (course.name not in ("zigzag", "figure-8") and rng.random() < 0.4):
             directions = rng.choice((f"{sense}, the first side going {first}", f"{sense}, starting {first}ward",
                                      f"{sense} with the first leg {first}"))
-        rule, rule_form = rng.choice(COURSE_RULE_WORDS[course.rule])
+        rule, rule_form = self._pick(COURSE_RULE_WORDS[course.rule], COURSE_RULE_WORDS_ADDED.get(course.rule, ()))
         verb = rng.choice(("drive", "trace", "drive around", "do"))
         text, order = rng.choice(((f"{verb} {name}, going {directions}, {rule}", "a"),
                                   (f"{rule}, {verb} {name}: {directions}", "b"),
@@ -992,13 +1033,43 @@ class RoverWording:
             laps = {2: "two", 3: "three"}[repeat.times]
             return rng.choice(((f"{text}, {laps} laps in total", f"lp1[{forms}]"),
                                (f"do {laps} laps: {text}", f"lp2[{forms}]"), (f"{text}, {times}", f"rp1[{forms}]")))
-        return rng.choice(((f"{text}, {times}", f"rp1[{forms}]"), (f"{text} {digits}", f"rp2[{forms}]"),
+        rounds = {2: "two", 3: "three", 4: "four"}[repeat.times]
+        # not "...; do that three times" or "..., and repeat that twice more": after "A, then B"
+        # they would read as repeating A too
+        return self._pick(((f"{text}, {times}", f"rp1[{forms}]"), (f"{text} {digits}", f"rp2[{forms}]"),
                            (f"repeat {repeat.times} times: {text}", f"rp3[{forms}]"),
-                           (f"do this {times}: {text}", f"rp4[{forms}]")))
+                           (f"do this {times}: {text}", f"rp4[{forms}]")),
+                          ((f"{rounds} rounds of: {text}", f"rp5[{forms}]"), (f"{text}, {times} over", f"rp6[{forms}]")))
+
+    def _one_verb(self, legs: list[tuple[float, str]]) -> str:
+        """"go 2 m north, 2 m east and then 1 m south": compass legs under one verb."""
+        said = [f"{self.number(d)} {w}" for d, w in legs]
+        verb = self.rng.choice(("go", "drive", "move", "head"))
+        return f"{verb} " + ", ".join(said[:-1]) + f"{self.rng.choice((', then', ' and then'))} {said[-1]}"
+
+    def _merged_legs(self, steps: tuple[Step, ...], clauses: list[tuple[str, str]]) -> list[tuple[str, str]]:
+        """Runs of two or more compass legs, each in a new direction, said as one clause under one
+        verb, each run by chance."""
+        out: list[tuple[str, str]] = []
+        index = 0
+        while index < len(steps):
+            end = index
+            while end < len(steps) and _leg_words(steps[end]) and (
+                    end == index or _leg_words(steps[end])[1] != _leg_words(steps[end - 1])[1]):
+                end += 1
+            if end - index >= 2 and self.rng.random() < 0.7:
+                out.append((self._one_verb([_leg_words(s) for s in steps[index:end]]), f"legs{end - index}"))
+                index = end
+            else:
+                out.append(clauses[index])
+                index += 1
+        return out
 
     def sequence(self, steps: tuple[Step, ...]) -> tuple[str, str, list[str]]:
         rng = self.rng
         clauses = [self.clause(s) for s in steps]
+        if self.revision >= 2 and len(steps) >= 2:
+            clauses = self._merged_legs(steps, clauses)
         texts = [t for t, _ in clauses]
         forms = [f for _, f in clauses]
         tags: list[str] = []
@@ -1013,6 +1084,11 @@ class RoverWording:
             orders.append("reversed")
         if len(texts) >= 3:
             orders += ["steps", "last-move", "numbered", "before-all", "ends-first"]
+        legs = [_leg_words(s) for s in steps]
+        if self.revision >= 2 and len(steps) >= 2 and all(legs):
+            orders.append("bare-sentences")
+        if self.revision >= 2 and len(texts) >= 3:
+            orders.append("opening-closing")
         if any(isinstance(s, Repeat) and len(s.steps) > 1 or isinstance(s, (Scaled, Inspect)) for s in steps):
             orders = ["sentences", "steps"]  # a repeated group ends where its sentence ends
         order = rng.choice(orders)
@@ -1049,6 +1125,13 @@ class RoverWording:
                 f"Begin with this: {texts[0]}. End with this: {texts[-1]}. Between the two, {middle}.",
                 f"The first thing to do is {texts[0]} and the last is {texts[-1]}; between them, {middle}.",
                 capitalise(texts[-1]) + f" at the very end. Before it, {texts[0]}, then {middle}.")), ["order"]
+        elif order == "bare-sentences":  # "North 1. East 3."
+            text = " ".join(f"{capitalise(w)} {self.number(d, terse=True)}." for d, w in legs)
+            forms = ["leg"] * len(forms)
+        elif order == "opening-closing":
+            middle = ", then ".join(texts[1:-1])
+            text, tags = (f"Your opening move: {texts[0]}. Your closing move: {texts[-1]}. In between, {middle}.",
+                          ["order"])
         elif order == "steps":
             text = " ".join(f"Step {i}: {t}." for i, t in enumerate(texts, start=1))
         elif order == "numbered":
@@ -1067,6 +1150,15 @@ class RoverWording:
         if opener and not opener.endswith(". "):
             text = text[0].lower() + text[1:] if not text.startswith("After") else text
         return opener + text + closer, f"scenario/{form}", tags
+
+
+def _leg_words(step: Step) -> tuple[float, str] | None:
+    """(distance, compass word) of a world move along one axis, else None."""
+    if not isinstance(step, Drive) or step.frame != "world" or (step.a and step.b) or step.compass:
+        return None
+    if step.a:
+        return abs(step.a), "east" if step.a > 0 else "west"
+    return abs(step.b), "north" if step.b > 0 else "south"
 
 
 def _compass_name(heading: float) -> str:

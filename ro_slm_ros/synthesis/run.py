@@ -53,6 +53,9 @@ class SynthConfig:
     # share of compositional instructions in the terse register ("up 5, north 3, yaw right 40":
     # language.Composer); at 0 the texts are those drawn before it existed
     terse_share: float = 0.0
+    # the drone wording's revision (language.Realiser): 2 mends revision 1's faults; 1 keeps the
+    # texts of the datasets drawn before revision 2 existed
+    wording_revision: int = 1
     # "drone" (the aw tasks above) or "rover" (synthesis/rover.py: gv tasks, drawn by ``rover``)
     profile: str = "drone"
     sampler: SamplerConfig = field(default_factory=SamplerConfig)
@@ -71,6 +74,9 @@ class SynthConfig:
         for key in ("distances_m", "turns_deg"):
             if key in rover_raw:
                 rover_raw[key] = tuple(float(v) for v in rover_raw[key])
+        for key in ("repeat_kinds", "lap_counts"):
+            if key in rover_raw:
+                rover_raw[key] = tuple(rover_raw[key])
         for key, value in (overrides or {}).items():
             section, _, name = key.partition(".")
             if section == "sampler" and name:
@@ -86,7 +92,7 @@ class SynthConfig:
         if "composition_steps" in sampler_raw:
             sampler_raw["composition_steps"] = {int(k): v for k, v in sampler_raw["composition_steps"].items()}
         for key in ("composition_heading_rules", "slant_angles_deg", "zigzag_angles_deg", "polygon_sides",
-                    "repeat_times"):
+                    "repeat_times", "altitude_m"):
             if key in sampler_raw:
                 sampler_raw[key] = tuple(sampler_raw[key])
         sampler = settings_dataclass(SamplerConfig, sampler_raw, "synthesis sampler")
@@ -215,9 +221,10 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
                          "use it with profile: drone and program_style: blocks")
     rng = random.Random(seed)
     plans, rejected = sample_plans(config, rng)
-    realiser = Realiser(rng)
-    composer = Composer(rng, config.terse_share)  # the same random stream; used for compositional specs only
-    rover_wording = rover.RoverWording(rng)
+    realiser = Realiser(rng, config.wording_revision)
+    # the same random stream; used for compositional specs only
+    composer = Composer(rng, config.terse_share, config.wording_revision)
+    rover_wording = rover.RoverWording(rng, config.wording_revision)
     held_out = held_out_instructions(config.profile)
     admission = Admission(Decontaminator({k: t for source in held_out.values() for k, t in source.items()},
                                          config.ngram, config.max_containment, config.max_jaccard),

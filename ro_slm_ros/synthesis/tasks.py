@@ -97,7 +97,9 @@ class Square:
       each corner. With "none": the legs are body directions at a fixed heading.
 
     ``relation`` and ``quadrant`` only steer the wording (how this square relates to the one
-    before it, and where a figure-8 square lies).
+    before it, and where a figure-8 square lies). ``spelled``: the wording gives this square its
+    own turning sense and first leg ("clockwise from north") or its legs, as operators say it,
+    rather than its relation to the square before, and the program lists its legs.
     """
     legs: tuple[str, str, str, str]
     side: int
@@ -107,6 +109,12 @@ class Square:
     quadrant: tuple[str, str] | None = None
     compass_words: bool = False
     frame_stated: bool = True
+    spelled: bool = False
+
+    @property
+    def clockwise(self) -> bool:
+        """Whether a world square turns right at its corners (its second leg 90 degrees clockwise of its first)."""
+        return (HEADINGS[self.legs[1]] - HEADINGS[self.legs[0]]) % 360 == 90
 
 
 @dataclass(frozen=True)
@@ -219,12 +227,34 @@ class Retrace:
 
 
 @dataclass(frozen=True)
+class Bearing:
+    """A straight horizontal move of ``distance`` m at ``bearing`` degrees: a compass bearing in the
+    world frame (45 is north-east), clockwise from the nose in the body frame (45 is forward-right)."""
+    frame: str
+    bearing: int
+    distance: float
+
+    def body_offset(self) -> tuple[float, float, float]:
+        """(forward, right, 0) metres; in the world frame read as (north, east, 0)."""
+        angle = math.radians(self.bearing)
+        return (self.distance * math.cos(angle), self.distance * math.sin(angle), 0.0)
+
+
+@dataclass(frozen=True)
+class Altitude:
+    """Straight up or down to ``height`` m above home, or (``height`` None) back to the height the
+    task began at. ``climb``: whether that is up from where the drone is (the wording says so)."""
+    height: float | None
+    climb: bool
+
+
+@dataclass(frozen=True)
 class Again:
     """The task's step ``index`` (0-based) flown once more, referred to by its position."""
     index: int
 
 
-Step = TakeOff | Land | Turn | Move | Square | Offset | Shape | Repeat | Return | Retrace | Again
+Step = TakeOff | Land | Turn | Move | Square | Offset | Shape | Repeat | Return | Retrace | Again | Altitude | Bearing
 
 
 @dataclass(frozen=True)
@@ -304,7 +334,7 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
         nonlocal z
         if isinstance(step, Turn):
             turn_to(step.to if step.to is not None else yaw + step.by)
-        elif isinstance(step, (Move, Offset)):
+        elif isinstance(step, (Move, Offset, Bearing)):
             move(step.body_offset(), step.frame)
         elif isinstance(step, Square):
             if step.frame == "body" and step.heading in ("turn-right", "turn-left"):
@@ -341,6 +371,8 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
         elif isinstance(step, Retrace):
             for index in step.moves:
                 go_to(before(index))
+        elif isinstance(step, Altitude):
+            go_to((x, y, before(0)[2] if step.height is None else GROUND_Z_M - step.height))
         elif isinstance(step, Land):
             out.append([0.0, 0.0, GROUND_Z_M - z, 0.0])
             z = GROUND_Z_M
@@ -366,6 +398,10 @@ class SamplerConfig:
     # share of figure-8s whose second square goes straight on through the crossing (so the two
     # squares turn opposite ways); the others start it against the first square's first leg
     figure8_crossing: float = 0.5
+    # share of the square families' world squares said as operators say them, each square by its
+    # own sense and first leg or its legs (Square.spelled), a second square then sometimes of
+    # another size; at 0 no draw is made for it, so the tasks are those drawn before it existed
+    operator_squares: float = 0.0
     # compositional tasks (drawn only where SynthConfig.compositional_share > 0): a sequence of
     # top-level steps, each of a kind drawn independently
     composition_steps: dict[int, float] = field(default_factory=lambda: {
@@ -393,6 +429,8 @@ class SamplerConfig:
     # from WIDE_DISTANCES_M, halves and distances beyond 12 m, rather than from distance_m; at 0 no
     # draw is made for it, so the tasks are those drawn before it existed
     wide_distances: float = 0.0
+    # heights above home that the "altitude" kind ("climb to 18 m") goes to, whole metres
+    altitude_m: tuple[int, int] = (2, 25)
 
 
 # Distances operators give that distance_m (whole metres, 2 to 12 in the moves mixes) leaves out.
@@ -538,7 +576,24 @@ class TaskSampler:
             else:
                 legs = tuple(OPPOSITE[leg] for leg in first.legs)
             steps += [first, self._square(side, legs=legs, heading=rules[1], quadrant=other, relation="figure-8")]
+        if self.config.operator_squares and rng.random() < self.config.operator_squares:
+            steps = self._spelled(steps, family)
         return TaskSpec(family, COMPLEXITY[family], tuple(steps), held)
+
+    def _spelled(self, steps: list[Step], family: str) -> list[Step]:
+        """The world squares said by their own sense and first leg; a second square that is not the
+        first again may be another size (a figure-8's squares touch at a corner, so not there)."""
+        out, squares = [], 0
+        for step in steps:
+            if isinstance(step, Square) and step.frame == "world" and step.relation != "repeat":
+                squares += 1
+                side = step.side
+                if squares == 2 and family != "figure-8" and self.rng.random() < 0.3:
+                    side = self.rng.choice([d for d in range(self.config.distance_m[0], self.config.distance_m[1] + 1)
+                                            if d != step.side])
+                step = replace(step, spelled=True, side=side, compass_words=True)
+            out.append(step)
+        return out
 
     # compositional tasks ------------------------------------------------------------------------
     def compositional(self) -> TaskSpec:
@@ -619,11 +674,23 @@ class TaskSampler:
         if kind == "retrace-one":
             last = len(steps) - 1
             return Retrace((last,), everything=False, straight_back=True) \
-                if steps and isinstance(steps[last], (Move, Offset)) else None
+                if steps and isinstance(steps[last], (Move, Offset, Bearing)) else None
         if kind == "return-heading":
             return Turn(to=0.0, back="start") if abs(wrap_delta(self._yaw(steps))) > NOISELESS_EPSILON else None
         if kind == "face-back":
             return self._face_back(steps)
+        if kind == "diagonal-bearing":  # "north-east 10 m", "forward-left 6 m"
+            return Bearing(rng.choice(("world", "body")), rng.choice((45, 135, 225, 315)), self.move_distance())
+        if kind == "altitude":
+            here = self._height(steps)
+            low, high = config.altitude_m
+            height = rng.choice([h for h in range(low, high + 1) if abs(h - here) >= 1])
+            return Altitude(height, climb=height > here)
+        if kind == "altitude-back":  # a take-off or a landing leaves "the height you began at" unclear
+            here, start = self._height(steps), GROUND_Z_M - START_Z_M
+            if abs(here - start) < 1 or any(isinstance(s, (TakeOff, Land)) for s in steps):
+                return None
+            return Altitude(None, climb=start > here)
         if kind == "reference":
             candidates = [i for i, s in enumerate(steps) if isinstance(s, (Move, Offset))
                           or (isinstance(s, Turn) and s.by is not None)]
@@ -670,7 +737,7 @@ class TaskSampler:
         """The newest run of plain moves (turns may sit among them) flown back, newest first."""
         moves: list[int] = []
         index = len(steps) - 1
-        while index >= 0 and isinstance(steps[index], (Move, Offset, Turn)):
+        while index >= 0 and isinstance(steps[index], (Move, Offset, Bearing, Turn)):
             if not isinstance(steps[index], Turn):
                 moves.append(index)
             index -= 1
@@ -679,7 +746,7 @@ class TaskSampler:
         everything = all(isinstance(s, TakeOff) for s in steps[:index + 1])
         if not everything or (len(moves) > 1 and self.rng.random() < 0.3):
             moves = moves[:self.rng.randint(1, len(moves))]
-            everything = everything and len(moves) == len([s for s in steps if isinstance(s, (Move, Offset))])
+            everything = everything and len(moves) == len([s for s in steps if isinstance(s, (Move, Offset, Bearing))])
         return Retrace(tuple(moves), everything)
 
     def _face_back(self, steps: list[Step]) -> Turn | None:
@@ -700,6 +767,10 @@ class TaskSampler:
     def _position(steps) -> tuple[float, float, float]:
         transitions = expected_transitions(tuple(steps))
         return tuple(sum(t[i] for t in transitions) for i in range(3))
+
+    def _height(self, steps) -> float:
+        """Metres above home after ``steps``."""
+        return GROUND_Z_M - START_Z_M - self._position(steps)[2]
 
     def _away(self, steps, point) -> bool:
         return math.dist(self._position(steps), point) > 1.0
