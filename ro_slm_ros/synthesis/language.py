@@ -10,8 +10,8 @@ from __future__ import annotations
 import random
 from dataclasses import replace
 
-from .tasks import (COMPASS, POLYGON_NAMES, Again, Altitude, Bearing, Land, Move, Offset, Repeat, Retrace, Return,
-                    Shape, Square, Step, TakeOff, TaskSpec, Turn)
+from .tasks import (COMPASS, POLYGON_NAMES, STRAIGHT_MOVES, Again, Altitude, Bearing, Land, Move, Offset, Repeat,
+                    Retrace, Return, Shape, Square, Step, TakeOff, TaskSpec, Turn)
 
 NUMBER_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
                 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 30: "thirty", 45: "forty-five",
@@ -127,8 +127,8 @@ class Realiser:
     keeps a half ("a 2.5-metre move", not "a 2-metre move"), half a metre is offered once in
     digits, and the terse register (``Composer``) no longer says a turn as a bare "right 15", which
     reads like a strafe. Added (``Composer``): headings as three-digit bearings ("bearing 090"),
-    fractions of a turn ("an eighth of a turn right"), a count after a group ("...; do that four
-    times", "three rounds of: ..."), a slope's distance after its angle ("..., 10 m of travel"),
+    fractions of a turn ("an eighth of a turn right"), a count after a group that names it
+    ("...; do the pair four times", "three rounds of: ..."), a slope's distance after its angle ("..., 10 m of travel"),
     simultaneous moves in any axis order and with a verb per axis, a leading "before ...", and
     "start by ..., end by ..., and in between ..."."""
 
@@ -1004,8 +1004,8 @@ class Composer(Realiser):
         if isinstance(step, Turn):
             order = [i for i, s in enumerate(steps) if isinstance(s, Turn)].index(index)
             return f"the {ORDINALS[order]} turn", "turn"
-        if isinstance(step, (Move, Offset, Bearing, Altitude)) and self.chance(0.6):
-            order = [i for i, s in enumerate(steps) if isinstance(s, (Move, Offset, Bearing, Altitude))].index(index)
+        if isinstance(step, (*STRAIGHT_MOVES, Altitude)) and self.chance(0.6):
+            order = [i for i, s in enumerate(steps) if isinstance(s, (*STRAIGHT_MOVES, Altitude))].index(index)
             return f"the {ORDINALS[order]} move", "move"
         if isinstance(step, Shape) and [s.kind for s in steps if isinstance(s, Shape)].count(step.kind) == 1 \
                 and self.chance(0.6):
@@ -1029,7 +1029,7 @@ class Composer(Realiser):
             return text, f"ret.{tid}"
         ref, rid = self._step_ref(ret.target, steps)
         gerund = None
-        if isinstance(steps[ret.target], (Move, Offset, Bearing)):
+        if isinstance(steps[ret.target], STRAIGHT_MOVES):
             gerund = self._gerund(self.clause_of(steps[ret.target], None)[0])
         options = [f"go back to where you were after {ref}", f"return to the point reached after {ref}",
                    f"fly straight back to the end of {ref}"]

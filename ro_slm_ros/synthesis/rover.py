@@ -777,11 +777,11 @@ class RoverWording:
                 text, form = rng.choice(TWO_AXIS_WORLD)
                 return text.format(a=self.number(parts[0][0]), ca=parts[0][1], b=self.number(parts[1][0]),
                                    cb=parts[1][1]) + rng.choice(WORLD_FRAME), form
-            compass = ("east" if step.a > 0 else "west") if step.a else ("north" if step.b > 0 else "south")
+            distance, compass = _leg_words(step)
             if rng.random() < 0.15:
-                return f"{compass} {self.number(abs(step.a or step.b), terse=True)}", "xc"
+                return f"{compass} {self.number(distance, terse=True)}", "xc"
             text, form = rng.choice(WORLD_VERBS)
-            return text.format(d=self.number(abs(step.a or step.b)), c=compass) + rng.choice(WORLD_FRAME), form
+            return text.format(d=self.number(distance), c=compass) + rng.choice(WORLD_FRAME), form
         if isinstance(step, Turn):
             if step.to is not None:
                 text, form = rng.choice(FACE)
@@ -1047,18 +1047,18 @@ class RoverWording:
         verb = self.rng.choice(("go", "drive", "move", "head"))
         return f"{verb} " + ", ".join(said[:-1]) + f"{self.rng.choice((', then', ' and then'))} {said[-1]}"
 
-    def _merged_legs(self, steps: tuple[Step, ...], clauses: list[tuple[str, str]]) -> list[tuple[str, str]]:
-        """Runs of two or more compass legs, each in a new direction, said as one clause under one
-        verb, each run by chance."""
+    def _merged_legs(self, legs: list[tuple[float, str] | None],
+                     clauses: list[tuple[str, str]]) -> list[tuple[str, str]]:
+        """Runs of two or more compass legs (``legs``: each step's ``_leg_words``), each in a new
+        direction, said as one clause under one verb, each run by chance."""
         out: list[tuple[str, str]] = []
         index = 0
-        while index < len(steps):
+        while index < len(legs):
             end = index
-            while end < len(steps) and _leg_words(steps[end]) and (
-                    end == index or _leg_words(steps[end])[1] != _leg_words(steps[end - 1])[1]):
+            while end < len(legs) and legs[end] and (end == index or legs[end][1] != legs[end - 1][1]):
                 end += 1
             if end - index >= 2 and self.rng.random() < 0.7:
-                out.append((self._one_verb([_leg_words(s) for s in steps[index:end]]), f"legs{end - index}"))
+                out.append((self._one_verb(legs[index:end]), f"legs{end - index}"))
                 index = end
             else:
                 out.append(clauses[index])
@@ -1068,8 +1068,9 @@ class RoverWording:
     def sequence(self, steps: tuple[Step, ...]) -> tuple[str, str, list[str]]:
         rng = self.rng
         clauses = [self.clause(s) for s in steps]
+        legs = [_leg_words(s) for s in steps]
         if self.revision >= 2 and len(steps) >= 2:
-            clauses = self._merged_legs(steps, clauses)
+            clauses = self._merged_legs(legs, clauses)
         texts = [t for t, _ in clauses]
         forms = [f for _, f in clauses]
         tags: list[str] = []
@@ -1084,7 +1085,6 @@ class RoverWording:
             orders.append("reversed")
         if len(texts) >= 3:
             orders += ["steps", "last-move", "numbered", "before-all", "ends-first"]
-        legs = [_leg_words(s) for s in steps]
         if self.revision >= 2 and len(steps) >= 2 and all(legs):
             orders.append("bare-sentences")
         if self.revision >= 2 and len(texts) >= 3:

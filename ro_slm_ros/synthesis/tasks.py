@@ -255,6 +255,7 @@ class Again:
 
 
 Step = TakeOff | Land | Turn | Move | Square | Offset | Shape | Repeat | Return | Retrace | Again | Altitude | Bearing
+STRAIGHT_MOVES = (Move, Offset, Bearing)  # one straight move each, given by its body_offset()
 
 
 @dataclass(frozen=True)
@@ -334,7 +335,7 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
         nonlocal z
         if isinstance(step, Turn):
             turn_to(step.to if step.to is not None else yaw + step.by)
-        elif isinstance(step, (Move, Offset, Bearing)):
+        elif isinstance(step, STRAIGHT_MOVES):
             move(step.body_offset(), step.frame)
         elif isinstance(step, Square):
             if step.frame == "body" and step.heading in ("turn-right", "turn-left"):
@@ -450,6 +451,11 @@ class TaskSampler:
     def distance(self) -> int:
         low, high = self.config.distance_m
         return self.rng.randint(low, high)
+
+    def _other_distance(self, than: int) -> int:
+        """A whole distance of ``distance_m`` other than ``than`` (a rectangle's second side)."""
+        low, high = self.config.distance_m
+        return self.rng.choice([d for d in range(low, high + 1) if d != than])
 
     def move_distance(self) -> float:
         """A single move's distance: ``distance`` or, with ``wide_distances`` probability, a wide one."""
@@ -589,8 +595,7 @@ class TaskSampler:
                 squares += 1
                 side = step.side
                 if squares == 2 and family != "figure-8" and self.rng.random() < 0.3:
-                    side = self.rng.choice([d for d in range(self.config.distance_m[0], self.config.distance_m[1] + 1)
-                                            if d != step.side])
+                    side = self._other_distance(step.side)
                 step = replace(step, spelled=True, side=side, compass_words=True)
             out.append(step)
         return out
@@ -674,7 +679,7 @@ class TaskSampler:
         if kind == "retrace-one":
             last = len(steps) - 1
             return Retrace((last,), everything=False, straight_back=True) \
-                if steps and isinstance(steps[last], (Move, Offset, Bearing)) else None
+                if steps and isinstance(steps[last], STRAIGHT_MOVES) else None
         if kind == "return-heading":
             return Turn(to=0.0, back="start") if abs(wrap_delta(self._yaw(steps))) > NOISELESS_EPSILON else None
         if kind == "face-back":
@@ -707,7 +712,7 @@ class TaskSampler:
                          rng.choice(("held", "travel", "tail")), angle=rng.choice(config.zigzag_angles_deg))
         if kind == "rectangle":
             width = self.distance()
-            height = rng.choice([d for d in range(config.distance_m[0], config.distance_m[1] + 1) if d != width])
+            height = self._other_distance(width)
             lengths = (width, height, width, height)
         else:
             sides = rng.choice(config.polygon_sides) if kind == "polygon" else SHAPE_SIDES[kind]
@@ -737,7 +742,7 @@ class TaskSampler:
         """The newest run of plain moves (turns may sit among them) flown back, newest first."""
         moves: list[int] = []
         index = len(steps) - 1
-        while index >= 0 and isinstance(steps[index], (Move, Offset, Bearing, Turn)):
+        while index >= 0 and isinstance(steps[index], (*STRAIGHT_MOVES, Turn)):
             if not isinstance(steps[index], Turn):
                 moves.append(index)
             index -= 1
@@ -746,7 +751,7 @@ class TaskSampler:
         everything = all(isinstance(s, TakeOff) for s in steps[:index + 1])
         if not everything or (len(moves) > 1 and self.rng.random() < 0.3):
             moves = moves[:self.rng.randint(1, len(moves))]
-            everything = everything and len(moves) == len([s for s in steps if isinstance(s, (Move, Offset, Bearing))])
+            everything = everything and len(moves) == len([s for s in steps if isinstance(s, STRAIGHT_MOVES)])
         return Retrace(tuple(moves), everything)
 
     def _face_back(self, steps: list[Step]) -> Turn | None:
