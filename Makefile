@@ -14,7 +14,7 @@ demo: setup
 test: setup
 	$(VENV)/bin/python -m pytest -q test
 
-# The shipped drone adapter from this commit's code: synthesis and six SFT stages of the moves
+# The shipped drone adapter from this commit's code: synthesis and fourteen SFT stages of the moves
 # program style continuing the previous shipped adapter in config/start_adapter/, then the export
 # of the last two stages' exact mean (docs/recipe.md). Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
 RECIPE_OUT ?= runs/moves

@@ -579,6 +579,42 @@ def test_wording_revision_two_mends_the_faults_of_revision_one():
     assert any(text.startswith("four rounds of: ") for text in groups)
 
 
+def test_wording_revision_three_forms_each_appear_and_every_pair_verifies(tmp_path):
+    """config/synth_moves9.yaml (wording revision 3) says an absolute turn with its side, returns
+    "home", repeats by the figure they make, a heading as a condition, two moves under one verb,
+    a final heading first, a spoken correction, "prior to both", a step count and a no-op lead;
+    its equal-sided shapes compute their bearings and may start on an intercardinal bearing. Each
+    form appears in a small run, every pair verifies, and revision 2 draws none of them."""
+    from ro_slm_ros.synthesis.language import Composer
+    config = SynthConfig.load(ROOT / "config/synth_moves9.yaml", {"plans": 1500})
+    stats = synthesize(config, tmp_path, seed=5)
+    assert stats["verification"]["failed"] == 0
+    rows = read(tmp_path / "train.jsonl")
+    forms = " ".join(row["meta"].get("form", "") for row in rows)
+    for form in ("cond0", "cond1", "verb0", "end-first", "correction", "before-both", "count.", "hold."):
+        assert form in forms, form
+    texts = [row["messages"][1]["content"] for row in rows]
+    for pattern in (r"\b(?:yaw|turn) (?:left|right) to\b", r"\b(?:straight|go back|head|fly straight) home\b",
+                    r"\bin (?:two|three|four) (?:steps of|\S+ (?:steps|hops))\b", r"degree (?:left|right) turns, \w+ [^;]* after each one",
+                    r"No wait|Actually, make that", r"Prior to both|before both of those|which itself comes after",
+                    r"\bdiamond\b", r"\ba further \d+|further to the|keep turning", r"half-circle", r"both legs|undo both moves",
+                    r"staircase of"):
+        assert any(re.search(pattern, text) for text in texts), pattern
+    computed = [row for row in rows if "* side)" in row["messages"][2]["content"]]
+    assert computed and any("math.radians(45 + 90 * side)" in row["messages"][2]["content"] or
+                            "math.radians(45 - 90 * side)" in row["messages"][2]["content"] for row in computed)
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+    revision3 = Composer(random.Random(3), revision=3)
+    for turn, side in ((Turn(to=315.0), r"left|counter|anti"), (Turn(to=60.0, as_heading_number=True), r"right|(?<![-r])clockwise")):
+        sided = {revision3.c_turn(turn, yaw=0.0)[0] for _ in range(300)} - {revision3.c_turn(turn)[0] for _ in range(300)}
+        assert sided and all(re.search(side, text) for text in sided), sided
+    spec = TaskSpec("compositional", "steps-2", (Turn(to=270.0), Move("body", "right", 5)))
+    revision2 = Composer(random.Random(3), revision=2)
+    said = {revision2.instruction(spec)[0] for _ in range(300)}
+    assert not any(re.search(r"once you|with the nose|No wait|turn left to|yaw left to", text) for text in said)
+
+
 def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_order():
     from ro_slm_ros.synthesis.language import Composer
     sampler = TaskSampler(SamplerConfig(composition_steps={8: 1.0}), random.Random(4))

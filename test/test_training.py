@@ -390,7 +390,7 @@ def test_the_recipes_resolve():
     text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
     shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
-    assert shipped.prompt_style == "moves" and "moves14 + moves15 -> export/model.lora.gguf" in recipe.describe(
+    assert shipped.prompt_style == "moves" and "moves18 + moves19 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_moves.yaml")  # the mean of its last two stages
     mean45 = recipe.load_recipe(config / "recipe_moves_mean45.yaml")  # what made its start adapter
     assert "moves4 + moves5 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean45.yaml")

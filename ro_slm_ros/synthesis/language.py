@@ -11,7 +11,7 @@ import random
 from dataclasses import replace
 
 from .tasks import (COMPASS, POLYGON_NAMES, STRAIGHT_MOVES, Again, Altitude, Bearing, Land, Move, Offset, Repeat,
-                    Retrace, Return, Shape, Square, Step, TakeOff, TaskSpec, Turn)
+                    Retrace, Return, Shape, Square, Step, TakeOff, TaskSpec, Turn, expected_transitions)
 
 NUMBER_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
                 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 30: "thirty", 45: "forty-five",
@@ -832,7 +832,21 @@ class Composer(Realiser):
             text, tid = self.framed(text, self.frame("world")), tid + "f"
         return text, tid
 
-    def c_turn(self, turn: Turn) -> tuple[str, str]:
+    def _side_to(self, heading: float, yaw: float | None) -> tuple[str, str] | None:
+        """("right", "clockwise") where the short way from ``yaw`` to ``heading`` is clockwise; None
+        where the side is not told (no yaw known, already there, or half a turn either way)."""
+        if self.revision < 3 or yaw is None:
+            return None
+        delta = wrap(heading - yaw)
+        if delta in (0.0, 180.0):
+            return None
+        if delta < 180.0:
+            return "right", "clockwise"
+        return "left", self.pick(("counterclockwise", "anticlockwise", "counter-clockwise"))
+
+    def c_turn(self, turn: Turn, yaw: float | None = None, previous: Step | None = None) -> tuple[str, str]:
+        """``yaw``: the heading before the turn, where known (revision 3 says an absolute turn's side);
+        ``previous``: the step before it (revision 3 says a turn after a turn as "a further ...")."""
         if turn.back == "start":
             return self._t([(f"hb{i}", t) for i, t in enumerate((
                 "turn back to the heading you started with", "face the way you were facing at the start",
@@ -852,12 +866,20 @@ class Composer(Realiser):
                     bearing = f"{int(turn.to):03d}"
                     forms += (f"turn to bearing {bearing}", f"set heading {bearing}", f"come to heading {bearing}",
                               f"heading {bearing}")
+                if side := self._side_to(turn.to, yaw):
+                    word, spin = side
+                    forms += (f"yaw {word} to heading {deg}", f"rotate {spin} to {deg} degrees",
+                              f"turn {word} onto {bearing}", f"come {word} to heading {bearing}")
                 return self._t([(f"hn{i}", t) for i, t in enumerate(forms)])
             name = COMPASS_POINTS[turn.to]
-            return self._t([(f"h{i}", t) for i, t in enumerate((
-                f"face {name}", f"turn to face {name}", f"point the nose {name}", f"yaw until you face {name}",
-                f"rotate to face due {name}", f"set the heading to {name}", f"turn toward the {name}",
-                f"orient the drone {name}", f"swing round to face {name}"))])
+            forms = (f"face {name}", f"turn to face {name}", f"point the nose {name}", f"yaw until you face {name}",
+                     f"rotate to face due {name}", f"set the heading to {name}", f"turn toward the {name}",
+                     f"orient the drone {name}", f"swing round to face {name}")
+            if side := self._side_to(turn.to, yaw):
+                word, spin = side
+                forms += (f"turn {word} to face {name}", f"swing {word} round to {name}",
+                          f"turn {spin} until you face {name}", f"yaw {word} to {name}")
+            return self._t([(f"h{i}", t) for i, t in enumerate(forms)])
         if self._terse_step():
             return self._terse_turn(turn)
         amount = abs(turn.by)
@@ -877,6 +899,12 @@ class Composer(Realiser):
             if fraction:
                 options += [f"{fraction} {side}", f"{fraction} {spin}"] + \
                     ([f"make {fraction} to the {side}"] if amount != 90 else [])
+        if self.revision >= 3:
+            if amount == 180:
+                options.append(f"turn a full half-circle to the {side}")
+            if isinstance(previous, Turn) and previous.by is not None and (previous.by > 0) == right:
+                options += [f"turn a further {deg} {spin}", f"{deg} further to the {side}",
+                            f"keep turning {side}, another {deg}"]
         text, tid = self._t(list(enumerate(options)))
         return text, f"t{tid}"
 
@@ -907,7 +935,7 @@ class Composer(Realiser):
                        f"zig-zag {axis}: {n} legs, {leg} each, alternating {angle} either side of {axis}, starting to the {side}",
                        f"fly {n} zig-zag legs of {leg} along a {axis} line, swinging {angle} each way, first toward the {side}",
                        f"do a {n}-leg zig-zag heading {axis}, legs of {leg} at {angle} to the line, beginning on the {side} side"]
-        elif shape.kind in ("rectangle", "square") and self.chance(0.35):
+        elif shape.kind in ("rectangle", "square") and shape.axis_aligned and self.chance(0.35):
             dirs = [CARDINAL[wrap(b)] for b in shape.bearings()]
             legs = ", ".join(f"{self.length(l)} {w}" for l, w in zip(shape.lengths, dirs))
             options = [f"fly a {shape.kind}: {legs}", f"fly a {shape.kind} by going {legs}",
@@ -940,6 +968,8 @@ class Composer(Realiser):
         if shape.kind == "polygon":
             noun = self.pick((f"regular {POLYGON_NAMES[shape.count]}", POLYGON_NAMES[shape.count],
                               f"{self.number(shape.count)}-sided regular polygon"))
+        elif shape.kind == "square" and shape.start % 90 and self.revision >= 3 and self.chance(0.4):
+            noun = "diamond"  # a square stood on its corner
         else:
             noun = {"square": "square", "triangle": self.pick(("triangle", "equilateral triangle"))}[shape.kind]
         article = "an" if noun[0] in "aeiou" else "a"
@@ -977,6 +1007,11 @@ class Composer(Realiser):
                            f"{body}; fly {group} {t} in all", f"{t} over: {body}"]
                 if self.revision >= 2:  # the count after the group, naming it so that its scope is clear
                     options += [f"{body}; do {group} {t}", f"{self.number(n)} rounds of: {body}"]
+                if self.revision >= 3:
+                    options += [f"{body}; {self.number(n)} rounds of {group}", f"{body}; {group}, {t} in total"]
+                    if len(inner) == 2 and all(isinstance(s, STRAIGHT_MOVES) for s in repeat.body):
+                        options.append(f"{body}; do this pair of moves {t} in total")
+                    options += self._repeat_pictures(repeat)
             text, tid = self._t(list(enumerate(options)))
             return text, f"rep.{repeat.wording}.s{tid}({ids})"
         if repeat.wording == "again":
@@ -995,8 +1030,34 @@ class Composer(Realiser):
                 options.append(f"{body}; repeat the pair {t}")
             elif len(inner) == 3:
                 options.append(f"{body}; repeat those three steps {t}")
+            if self.revision >= 3:
+                options += [f"{body}, {t} over"] + self._repeat_pictures(repeat)
         text, tid = self._t(list(enumerate(options)))
         return text, f"rep.{repeat.wording}.{tid}({ids})"
+
+    def _repeat_pictures(self, repeat: Repeat) -> list[str]:
+        """Repeats said by the figure they make (revision 3): "go forward in three 5 m steps", "make four
+        90 degree left turns, climbing 2 m after each one", "a staircase of four steps, each ... and then ..."."""
+        body, n = repeat.body, repeat.times
+        count = NUMBER_WORDS[n]  # in words: "4 45 degree turns" would run two numbers together
+        if len(body) == 1 and isinstance(body[0], Move) and body[0].angle is None and body[0].frame == "body" \
+                and body[0].direction not in ("up", "down"):
+            move = body[0]
+            w = self.pick(AXIS_WORDS[move.direction])
+            adj = self.length_adjective(move.distance)
+            return [f"go {w} in {count} steps of {self.length(move.distance)}", f"hop {w} in {count} {adj} steps",
+                    f"fly {w} in {count} {adj} hops"]
+        if len(body) == 2 and isinstance(body[0], Turn) and body[0].by is not None and isinstance(body[1], STRAIGHT_MOVES):
+            gerund = self._gerund(self.clause_of(body[1], None)[0])
+            if gerund and "," not in gerund:
+                side = "right" if body[0].by > 0 else "left"
+                return [f"make {count} {abs(body[0].by):g} degree {side} turns, {gerund} after each one"]
+        if len(body) == 2 and all(isinstance(s, Move) and s.angle is None for s in body) \
+                and [s.direction in ("up", "down") for s in body] == [False, True]:
+            first, second = (self.clause_of(s, None)[0] for s in body)
+            if "," not in first + second:
+                return [f"make a staircase of {count} steps, each one: {first}, then {second}"]
+        return []
 
     def _step_ref(self, index: int, steps: tuple[Step, ...]) -> tuple[str, str]:
         """A reference to the task's step ``index``: "the second move", "the first turn", "step 3"."""
@@ -1025,6 +1086,9 @@ class Composer(Realiser):
                        "go straight back to the starting position", "return to your starting point",
                        "head straight back to where you began", "come back to the start in one straight line",
                        "fly directly back to the point you started from"]
+            if self.revision >= 3 and not any(isinstance(s, Altitude) for s in steps):  # those say "above home" for the ground
+                options += ["come straight home", "head home in a straight line", "fly straight home",
+                            "make a beeline for your starting point", "go back home", "return home directly"]
             text, tid = self._t(list(enumerate(options)))
             return text, f"ret.{tid}"
         ref, rid = self._step_ref(ret.target, steps)
@@ -1048,6 +1112,13 @@ class Composer(Realiser):
             options = ["retrace your path", "go back the way you came", "come back the way you came",
                        "retrace your steps back to the start", "fly the same route back to the start, in reverse",
                        "return along the path you flew, last move first"]
+            n = len(retrace.moves)
+            if self.revision >= 3 and n >= 2:
+                options += [f"reverse all {self.number(n)} moves, last one first",
+                            "come home along the same route in reverse", "retrace your path to get home"]
+                if n == 2:
+                    options += ["retrace both legs to get home", "undo both moves",
+                                "fly both legs back in reverse order"]
         else:
             n = len(retrace.moves)
             what = "move" if n == 1 else f"{self.number(n)} moves"
@@ -1111,7 +1182,8 @@ class Composer(Realiser):
             return self._t([("l0", "land"), ("l1", "touch down"), ("l2", "land the drone"), ("l3", "set down"),
                             ("l4", "bring it down and land")])
         if isinstance(step, Turn):
-            return self.c_turn(step)
+            yaw = wrap(sum(t[3] for t in expected_transitions(steps[:index]))) if ctx and self.revision >= 3 else None
+            return self.c_turn(step, yaw, previous)
         if isinstance(step, Move):
             return self.c_move(step)
         if isinstance(step, Offset):
@@ -1183,7 +1255,8 @@ class Composer(Realiser):
                 lead = self.pick(("As your last move", "As the final step", "At the very end", "Last of all"))
                 tail = self.pick(("Before that", "Up to then", "Before doing so"))
                 return f"{lead}, {clauses[-1]}. {tail}: {rest}", f"last-first.{rid}", True
-            pairs = [i for i in range(n - 1) if not any(ch in clauses[i] + clauses[i + 1] for ch in ",:")]
+            marks = ",:;" if self.revision >= 3 else ",:"  # a ";" holds a repeat's count that must stay with its group
+            pairs = [i for i in range(n - 1) if not any(ch in clauses[i] + clauses[i + 1] for ch in marks)]
             if not pairs:
                 rest, rid = self._chain(clauses[1:], numbered=False)
                 return f"{rest}. But first, {clauses[0]}", f"first-last.{rid}", True
@@ -1226,6 +1299,91 @@ class Composer(Realiser):
         text, rid = self._chain(clauses)
         return text, rid, False
 
+    def _heading_words(self, turn: Turn) -> str:
+        return f"heading {turn.to:g}" if turn.as_heading_number else COMPASS_POINTS[turn.to]
+
+    def _merged(self, steps: tuple[Step, ...], clauses: list[str], ids: list[str]) -> tuple[str, bool]:
+        """Revision 3 says one pair of neighbouring steps as one clause, in place: a heading as the
+        condition of the move after it ("strafe right 5 m once you are facing west"), or two moves
+        under one verb ("fly right 7 m and east 7 m", flown one after the other). Returns the form
+        id ("" where none) and whether the text then says them out of flight order."""
+        if self.revision < 3 or not self.chance(0.2):
+            return "", False
+        plain = [not any(ch in c for ch in ",:;") for c in clauses]
+        conditions = [i for i in range(len(steps) - 1) if isinstance(steps[i], Turn) and steps[i].to is not None
+                      and not steps[i].back and isinstance(steps[i + 1], (*STRAIGHT_MOVES, Altitude)) and plain[i + 1]]
+        pairs = [i for i in range(len(steps) - 1) if all(
+            isinstance(s, Move) and s.angle is None and s.direction not in ("up", "down")
+            and (s.frame == "body" or s.compass_words) for s in steps[i:i + 2])
+            and (steps[i].frame, steps[i].direction) != (steps[i + 1].frame, steps[i + 1].direction)]
+        if conditions and (not pairs or self.chance(0.5)):
+            i = self.pick(conditions)
+            where, move = self._heading_words(steps[i]), clauses[i + 1]
+            facing = f"on {where}" if steps[i].as_heading_number else f"facing {where}"
+            options = [(f"{move} once you are {facing}", True), (f"once you're {'on' if steps[i].as_heading_number else 'pointing'} {where}, {move}", False),
+                       (f"with the nose {'on' if steps[i].as_heading_number else 'pointing'} {where}, {move}", False)]
+            k = self.rng.randrange(len(options))
+            clauses[i:i + 2] = [options[k][0]]
+            ids[i:i + 2] = [f"cond{k}({ids[i]}+{ids[i + 1]})"]
+            return f"cond{k}", options[k][1]
+        if pairs:
+            i = self.pick(pairs)
+            words = []
+            for move in steps[i:i + 2]:
+                w = self.pick(COMPASS_WORDS[COMPASS[move.direction]][:2]) if move.frame == "world" \
+                    else self.pick(AXIS_WORDS[move.direction])
+                words.append(f"{w} {self.length(move.distance)}")
+            verb = self.pick(("fly", "go", "move"))
+            # a bare "and" only across frames: "go 3 m north and 2 m east" is the simultaneous move's wording
+            k = self.rng.randrange(2) if steps[i].frame != steps[i + 1].frame else 1
+            clauses[i:i + 2] = [f"{verb} {words[0]} and {words[1]}" if k == 0 else f"{verb} {words[0]} and then {words[1]}"]
+            ids[i:i + 2] = [f"verb{k}({ids[i]}+{ids[i + 1]})"]
+            return f"verb{k}", False
+        return "", False
+
+    def _spoken(self, steps: tuple[Step, ...], clauses: list[str]) -> tuple[str, str, bool] | None:
+        """Revision 3's orderings that need the steps themselves, or None: a final heading said
+        first ("ending at heading 270, first ..."), a spoken correction ("..., then A. No wait, A
+        first"), three steps each said before the one after it ("C. Before doing so, B. Prior to
+        both, A"), a count of the steps ahead of them ("Eight steps: ..."), a no-op lead ("hold
+        position for a moment, then ...")."""
+        if self.revision < 3 or not self.chance(0.25):
+            return None
+        n = len(clauses)
+        plain = not any(ch in c for c in clauses for ch in ",:;")
+        last = steps[-1] if len(steps) == n else None
+        style = self.rng.randrange(5)
+        if style == 0 and isinstance(last, Turn) and last.to is not None and not last.back and n >= 3:
+            rest, rid = ", then ".join(clauses[:-1]) if plain else "; then ".join(clauses[:-1]), "then"
+            where = self._heading_words(last)
+            lead = self.pick((f"ending at {where}" if last.as_heading_number else f"ending up facing {where}",
+                              f"finishing {'on' if last.as_heading_number else 'facing'} {where}"))
+            return f"{lead}, {rest}", f"end-first.{rid}", True
+        if style == 1 and n == 2 and plain:
+            a, b = clauses
+            return self.pick((f"{b}, then {a}. No wait, {a} first, then {b}",
+                              f"{b} and then {a}. Actually, make that {a} first")), "correction", True
+        if style == 2 and n == 3 and plain:
+            a, b, c = clauses
+            gerunds = [self._gerund(x) for x in clauses]
+            forms = [f"{c}. Before doing so, {b}. Prior to both, {a}",
+                     f"{c}. Before that, {b}; and before both of those, {a}"]
+            if all(gerunds):
+                forms.append(f"{c} after {gerunds[1]}, which itself comes after {gerunds[0]}")
+            return self.pick(forms), "before-both", True
+        if style == 3 and n >= 3 and len(steps) == n and all(
+                isinstance(s, (*STRAIGHT_MOVES, Turn, Altitude, TakeOff, Land)) for s in steps):
+            text, rid = self._chain(clauses)
+            return f"{self.number(n)} steps: {text}", f"count.{rid}", False
+        if style == 4:
+            text, rid = self._chain(clauses, numbered=False)
+            text = text.removeprefix("first, ")
+            text = text[:1].lower() + text[1:]
+            leads = ("wait a moment",) if isinstance(steps[0], TakeOff) else \
+                ("hold position for a moment", "hover for a moment first", "wait a moment")
+            return f"{self.pick(leads)}, then {text}", f"hold.{rid}", False
+        return None
+
     def compose(self, spec: TaskSpec) -> tuple[str, str, tuple[str, ...]]:
         self._terse = bool(self.terse_share) and self.chance(self.terse_share)
         clauses, ids = [], []
@@ -1236,9 +1394,18 @@ class Composer(Realiser):
         refers = any(isinstance(s, (Return, Retrace, Again)) or (isinstance(s, Repeat) and s.wording == "again")
                      or (isinstance(s, Turn) and s.back) or (isinstance(s, Altitude) and s.height is None)
                      for s in spec.steps)
-        text, order, reordered = self._ordered(clauses, not refers)
+        merged, merged_out_of_order = self._merged(spec.steps, clauses, ids)
+        spoken = None if refers or merged else self._spoken(spec.steps, clauses)
+        if spoken:
+            text, order, reordered = spoken
+        else:
+            text, order, reordered = self._ordered(clauses, not refers)
+        reordered = reordered or merged_out_of_order
+        if merged:
+            order = f"{merged}.{order}"
         lead, end, wid = self.pick(WRAPPERS)
-        if (lead or end) and ("." in text or text[:1].isdigit() or text.startswith("step ")):
+        if (lead or end) and ("." in text or text[:1].isdigit() or text.startswith("step ")
+                              or order.startswith(("end-first", "count"))):
             lead, end, wid = "", "", "plain"
         text = capitalise(lead + text) + (end if end else ".")
         text = text.replace("..", ".").replace(". ?", "?")

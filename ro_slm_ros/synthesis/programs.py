@@ -138,9 +138,14 @@ def _shape_lines(shape: Shape, moves: bool) -> list[str]:
         heading = RECTANGLE_HEADING.get(shape.heading)
     else:
         length = shape.lengths[0]
-        bearings = ", ".join(f"{b:g}" for b in shape.bearings())
-        lines = [f"legs = [({length} * math.cos(math.radians(bearing)), {length} * math.sin(math.radians(bearing)))"
-                 f" for bearing in [{bearings}]]"]
+        if shape.computed:  # start + side * exterior: three numbers to write instead of a bearing per leg
+            bearing = f"{shape.start:g} {'+' if shape.sense > 0 else '-'} {shape.exterior:g} * side"
+            lines = [f"legs = [({length} * math.cos(math.radians({bearing})), {length} * math.sin(math.radians({bearing})))"
+                     f" for side in range({n})]"]
+        else:
+            bearings = ", ".join(f"{b:g}" for b in shape.bearings())
+            lines = [f"legs = [({length} * math.cos(math.radians(bearing)), {length} * math.sin(math.radians(bearing)))"
+                     f" for bearing in [{bearings}]]"]
         heading = SHAPE_HEADING.get(shape.heading)
         if shape.heading in ("inward", "outward"):  # the inside is to the right of a clockwise shape
             plus = (shape.heading == "inward") == (shape.sense > 0)

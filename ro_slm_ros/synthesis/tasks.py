@@ -162,6 +162,7 @@ class Shape:
     heading: str = "held"
     frame: str = "world"
     angle: int | None = None  # zig-zag only
+    computed: bool = False  # the program works out each leg's bearing (start + side * exterior) instead of listing them
 
     @property
     def count(self) -> int:
@@ -432,6 +433,12 @@ class SamplerConfig:
     wide_distances: float = 0.0
     # heights above home that the "altitude" kind ("climb to 18 m") goes to, whole metres
     altitude_m: tuple[int, int] = (2, 25)
+    # share of world-frame equal-sided shapes (square, triangle, polygon) whose first leg runs on an
+    # intercardinal bearing ("a diamond whose first leg runs north-east"); at 0 no draw is made for it
+    shape_diagonal_starts: float = 0.0
+    # equal-sided shapes off the axes compute each leg's bearing in the program (Shape.computed)
+    # instead of listing it; draws nothing
+    computed_bearings: bool = False
 
 
 # Distances operators give that distance_m (whole metres, 2 to 12 in the moves mixes) leaves out.
@@ -719,7 +726,10 @@ class TaskSampler:
             lengths = (self.distance(),) * sides
         if rng.random() < config.composition_body_shapes:
             return Shape(kind, lengths, 0.0, sense, "turn", frame="body")
-        return Shape(kind, lengths, start, sense, rng.choice(config.composition_heading_rules))
+        if kind != "rectangle" and config.shape_diagonal_starts and rng.random() < config.shape_diagonal_starts:
+            start += 45.0
+        return Shape(kind, lengths, start, sense, rng.choice(config.composition_heading_rules),
+                     computed=config.computed_bearings and kind != "rectangle")
 
     def _repeat(self) -> Repeat:
         rng = self.rng
