@@ -397,7 +397,7 @@ def test_the_recipes_resolve():
     mean23 = recipe.load_recipe(config / "recipe_moves_mean23.yaml")  # and that one's
     assert "moves2 + moves3 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean23.yaml")
     rover = recipe.load_recipe(config / "recipe_rover.yaml")  # make model-rover
-    assert rover.profile == "rover" and "rover13 + rover14 -> export/model.lora.gguf" in recipe.describe(
+    assert rover.profile == "rover" and "rover15 + rover16 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_rover.yaml")
     assert (config.parent / rover.stages[0]["set"]["init_adapter"]).is_file()
     before = recipe.load_recipe(config / "recipe_rover78.yaml")  # what made the rover recipe's start adapter
