@@ -11,7 +11,7 @@ import random
 from dataclasses import replace
 
 from .tasks import (COMPASS, POLYGON_NAMES, STRAIGHT_MOVES, Again, Altitude, Bearing, Land, Move, Offset, Repeat,
-                    Retrace, Return, Shape, Square, Step, TakeOff, TaskSpec, Turn, expected_transitions)
+                    Retrace, Return, Shape, Square, Step, TakeOff, TaskSpec, Turn, heading_after)
 
 NUMBER_WORDS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight",
                 9: "nine", 10: "ten", 11: "eleven", 12: "twelve", 30: "thirty", 45: "forty-five",
@@ -1182,7 +1182,7 @@ class Composer(Realiser):
             return self._t([("l0", "land"), ("l1", "touch down"), ("l2", "land the drone"), ("l3", "set down"),
                             ("l4", "bring it down and land")])
         if isinstance(step, Turn):
-            yaw = wrap(sum(t[3] for t in expected_transitions(steps[:index]))) if ctx and self.revision >= 3 else None
+            yaw = wrap(heading_after(steps[:index])) if ctx and self.revision >= 3 else None
             return self.c_turn(step, yaw, previous)
         if isinstance(step, Move):
             return self.c_move(step)

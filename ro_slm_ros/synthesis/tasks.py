@@ -291,6 +291,11 @@ def plan_key(plan: list[list[float]]) -> str:
     return repr([[round(v, 2) for v in t] for t in plan])
 
 
+def heading_after(steps) -> float:
+    """The heading, in [0, 360), after flying ``steps`` from the plan's start heading (0)."""
+    return wrap_heading(sum(t[3] for t in expected_transitions(tuple(steps))))
+
+
 def square_leg_headings(square: Square) -> list[float | None]:
     if square.heading == "travel":
         return [HEADINGS[leg] for leg in square.legs]
@@ -667,7 +672,7 @@ class TaskSampler:
             return Turn(by=rng.randint(1, 180 // step) * step * rng.choice((1, -1)))
         if kind == "heading":
             heading = float(rng.randrange(8) * 45 if rng.random() < 0.3 else rng.randrange(4) * 90)
-            if abs(wrap_delta(heading - self._yaw(steps))) < NOISELESS_EPSILON:
+            if abs(wrap_delta(heading - heading_after(steps))) < NOISELESS_EPSILON:
                 return None
             return Turn(to=heading, as_heading_number=rng.random() < 0.2)
         if kind == "shape":
@@ -688,7 +693,7 @@ class TaskSampler:
             return Retrace((last,), everything=False, straight_back=True) \
                 if steps and isinstance(steps[last], STRAIGHT_MOVES) else None
         if kind == "return-heading":
-            return Turn(to=0.0, back="start") if abs(wrap_delta(self._yaw(steps))) > NOISELESS_EPSILON else None
+            return Turn(to=0.0, back="start") if abs(wrap_delta(heading_after(steps))) > NOISELESS_EPSILON else None
         if kind == "face-back":
             return self._face_back(steps)
         if kind == "diagonal-bearing":  # "north-east 10 m", "forward-left 6 m"
@@ -774,7 +779,7 @@ class TaskSampler:
         if move.frame == "body":
             return Turn(by={"forward": 180.0, "left": 90.0, "right": -90.0}[move.direction], back="came")
         heading = wrap_heading(HEADINGS[move.direction] + 180)
-        if abs(wrap_delta(heading - self._yaw(steps))) < NOISELESS_EPSILON:
+        if abs(wrap_delta(heading - heading_after(steps))) < NOISELESS_EPSILON:
             return None
         return Turn(to=heading, back="came")
 
@@ -789,7 +794,3 @@ class TaskSampler:
 
     def _away(self, steps, point) -> bool:
         return math.dist(self._position(steps), point) > 1.0
-
-    @staticmethod
-    def _yaw(steps) -> float:
-        return wrap_heading(sum(t[3] for t in expected_transitions(tuple(steps))))
