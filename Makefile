@@ -14,7 +14,7 @@ demo: setup
 test: setup
 	$(VENV)/bin/python -m pytest -q test
 
-# The shipped drone adapter from this commit's code: synthesis and fourteen SFT stages of the moves
+# The shipped drone adapter from this commit's code: synthesis and four SFT stages of the moves
 # program style continuing the previous shipped adapter in config/start_adapter/, then the export
 # of the last two stages' exact mean (docs/recipe.md). Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
 RECIPE_OUT ?= runs/moves
@@ -27,8 +27,8 @@ model-compositional: setup
 	$(VENV)/bin/roslm recipe config/recipe_compositional.yaml --out $(COMPOSITIONAL_RECIPE_OUT)
 
 # The shipped rover adapter (robot.profile rover): rover synthesis with the mission kinds and two SFT
-# stages continuing the previous rover adapter in config/start_adapter/, then the export of their
-# exact mean (docs/profiles.md).
+# stages continuing the previous shipped rover adapter in config/start_adapter/, then the export of
+# their exact mean (docs/profiles.md).
 ROVER_RECIPE_OUT ?= runs/rover
 model-rover: setup
 	$(VENV)/bin/roslm recipe config/recipe_rover.yaml --out $(ROVER_RECIPE_OUT)

@@ -1,4 +1,4 @@
-# roslm synth settings for the eighth and ninth moves stages (config/recipe_moves.yaml): config/synth_moves5.yaml's
+# roslm synth settings for the eighth and ninth moves stages (config/recipe_moves_mean1819.yaml): config/synth_moves5.yaml's
 # mix, with a quarter of the compositional instructions in the terse register, a direction word and a
 # bare number per step ("up 5, north 3, yaw right 40, forward 2"), which no earlier mix drew: operators
 # speak so ("North 5, east 5, up 3"), and the single and sequence failures of the operator dev set

@@ -1,4 +1,4 @@
-# roslm synth settings for the tenth and eleventh moves stages (config/recipe_moves.yaml): config/synth_moves6.yaml's mix
+# roslm synth settings for the tenth and eleventh moves stages (config/recipe_moves_mean1819.yaml): config/synth_moves6.yaml's mix
 # (terse register included), with a quarter of the single moves going half a metre, a metre and a
 # half, or a distance beyond 12 m (sampler.wide_distances; tasks.WIDE_DISTANCES_M). The earlier mixes
 # drew whole metres from 2 to 12 only, and the operator dev set's "twenty metres" and "one and a half

@@ -1,4 +1,4 @@
-# roslm synth settings for the twelfth and thirteenth moves stages (config/recipe_moves.yaml):
+# roslm synth settings for the twelfth and thirteenth moves stages (config/recipe_moves_mean1819.yaml):
 # config/synth_moves7.yaml's mix plus heights above home ("climb to 18 m", "descend to 4 m above
 # the ground", "go back to your starting altitude": the altitude and altitude-back kinds, flown as
 # one aw.fly_to to z = -height), under wording revision 2 (language.Realiser: a wide distance's

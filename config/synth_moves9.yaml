@@ -1,4 +1,4 @@
-# roslm synth settings for the sixteenth to nineteenth moves stages (config/recipe_moves.yaml):
+# roslm synth settings for the sixteenth to nineteenth moves stages (config/recipe_moves_mean1819.yaml):
 # config/synth_moves8.yaml's mix under wording revision 3 (language.Composer: an absolute turn said
 # with its side, "a further 30 degrees", returns "home", retraces of "both legs", repeats said by
 # the figure they make ("in three 5 m steps", "four left turns, climbing 2 m after each one", a

@@ -1,4 +1,4 @@
-# roslm synth settings for the rover stages of config/recipe_rover.yaml: config/synth_rover2.yaml's
+# roslm synth settings for the rover stages of config/recipe_rover_mean1516.yaml: config/synth_rover2.yaml's
 # kinds, with a share moved from single moves, turns and headings (13 of 13 single and 9 of 10 frame
 # tasks of the rover dev suite flown right) to shapes and the mission kinds (shape 2 of 12, square 4
 # of 12 and mission 3 of 17 with the rover8 adapter at rank 32, self-correction on).

@@ -1,4 +1,4 @@
-# roslm synth settings for the rover stages rover13 and rover14 of config/recipe_rover.yaml:
+# roslm synth settings for the rover stages rover13 and rover14 of config/recipe_rover_mean1516.yaml:
 # config/synth_rover3.yaml's kinds under wording revision 2 (rover.RoverWording: legs under one
 # verb or as bare sentences, "N rounds of", short heading rules, fractions of a turn,
 # "together", opening/closing-move orders), with compass moves in repeated groups, two or three

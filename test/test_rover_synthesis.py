@@ -3,6 +3,7 @@ agrees with hand-computed cases; the rows carry the rover's prompt; decontaminat
 rover suites."""
 import json
 import random
+import re
 from pathlib import Path
 
 import pytest
@@ -222,3 +223,60 @@ def test_rover_wording_revision_two_appears_only_where_the_config_sets_it_and_ev
     _, default_rows = rover_dataset
     older = " ".join(row["messages"][1]["content"].lower() for row in default_rows)
     assert "rounds of:" not in older and "nose leading" not in older and "your opening move" not in older
+
+
+def test_rover_revision_three_forms_by_hand():
+    # weaving past two obstacles to the left: out 1 m, past the first, 2 m across, past the second, back
+    weave = Detour(1, 1.0, 2.0, obstacles=2)
+    assert plan((weave,)) == [[0.0, 1.0, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0], [0.0, -2.0, 0.0, 0.0],
+                              [2.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]]
+    assert rover.compile_program((weave,)).endswith(
+        "gv.move(0, 1)\ngv.move(2, 0)\ngv.move(0, -2)\ngv.move(2, 0)\ngv.move(0, 1)\n")
+    # a left-turning 1 m square that looks right 90 degrees and back at every corner, the last one too
+    square = Shape("square", (1.0,) * 4, 1, look=-90.0)
+    turned = [[0.0, 0.0, 0.0, -90.0], [0.0, 0.0, 0.0, 90.0], [0.0, 0.0, 0.0, 90.0]]
+    assert plan((square,)) == [[1.0, 0.0, 0.0, 0.0], *turned, [0.0, 1.0, 0.0, 0.0], *turned,
+                               [-1.0, 0.0, 0.0, 0.0], *turned, [0.0, -1.0, 0.0, 0.0], *turned]
+    # "come straight back" after a compass move, facing north, is a compass move back (a body
+    # move back would go east)
+    spec = (Turn(by=90), Drive("world", 0.0, 2.0), rover.Retrace(1))
+    assert plan(spec)[-1] == [0.0, -2.0, 0.0, 0.0]
+    assert "gv.move_to(x, y - 2)" in rover.compile_program(spec)
+    assert rover.verified_program(RoverSpec("rover-sequence", "Low", spec))[1].ok
+
+
+def test_rover_revision_three_wordings_say_the_sides_they_fly():
+    wording = rover.RoverWording(random.Random(0), revision=3)
+    for _ in range(40):
+        text, _ = wording.detour(Detour(-1, 1.0, 2.0, obstacles=2))  # out to the right first
+        assert re.search(r"\bright\b.*\b2 ?(?:m|meters|metres)\b.*?\bleft\b.*\bright\b|"
+                         r"\bright\b.*\btwo (?:meters|metres)\b.*?\bleft\b.*\bright\b", text), text
+        text, _ = wording.shape(Shape("square", (1.0,) * 4, -1, look=45.0))  # clockwise, looking left
+        look = text[re.search(r"and at each corner, before|pausing at each corner|checking \w+ at each corner", text).start():]
+        assert re.search(r"look left|left and back|checking left", look) and "right" not in look, text
+
+
+def test_rover_wording_revision_three_appears_only_where_the_config_sets_it_and_every_pair_verifies(tmp_path):
+    """config/synth_rover5.yaml: weaves past two obstacles, looks aside at each corner of a turning
+    polygon, retraces of compass moves, a square course on its corner called a diamond; every pair
+    verifies, and config/synth_rover4.yaml draws none of them."""
+    config = SynthConfig.load(ROOT / "config/synth_rover5.yaml", {"plans": 400})
+    stats = synthesize(config, tmp_path / "r5", seed=5)
+    assert stats["verification"]["failed"] == 0
+    rows = [json.loads(line) for line in (tmp_path / "r5" / "train.jsonl").read_text().splitlines()]
+    for row in rows:
+        flight = rehearse(row["messages"][2]["content"], profile=ROVER)
+        assert flight.error is None, row["messages"][2]["content"]
+    forms = " ".join(row["meta"]["form"] for row in rows)
+    said = " ".join(row["messages"][1]["content"].lower() for row in rows)
+    for form in ("dw1", "dw2", "-lk1", "-lk2", "-lk3", "c13", "c14"):
+        assert form in forms, form
+    assert "diamond" in said and ("weave past them" in said or "slalom round" in said)
+    sampler = rover.RoverSampler(config.rover, random.Random(0))
+    specs = [sampler.draw() for _ in range(600)]
+    back = [spec for spec in specs if any(isinstance(step, rover.Retrace) and isinstance(spec.steps[i - 1], Drive)
+                                          and spec.steps[i - 1].frame == "world" for i, step in enumerate(spec.steps) if i)]
+    assert back and all(rover.verified_program(spec)[1].ok for spec in back)
+    synthesize(SynthConfig.load(ROOT / "config/synth_rover4.yaml", {"plans": 300}), tmp_path / "r4", seed=5)
+    older = [json.loads(line) for line in (tmp_path / "r4" / "train.jsonl").read_text().splitlines()]
+    assert not any(k in row["meta"]["form"] for row in older for k in ("dw1", "dw2", "-lk", "c13", "c14"))

@@ -615,6 +615,45 @@ def test_wording_revision_three_forms_each_appear_and_every_pair_verifies(tmp_pa
     assert not any(re.search(r"once you|with the nose|No wait|turn left to|yaw left to", text) for text in said)
 
 
+def test_wording_revision_four_forms_each_appear_and_every_pair_verifies(tmp_path):
+    """config/synth_moves10.yaml (wording revision 4) flies squares and rectangles without turning
+    on the drone's own axes and in the vertical plane, each as one table of legs, and says a
+    zig-zag's legs by their compass words; every pair verifies, a vertical shape climbs before it
+    descends, and no two steps are said as one where a later step refers back by position."""
+    config = SynthConfig.load(ROOT / "config/synth_moves10.yaml", {"plans": 1500})
+    stats = synthesize(config, tmp_path, seed=7)
+    assert stats["verification"]["failed"] == 0
+    rows = read(tmp_path / "train.jsonl")
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+    plane = [row for row in rows if re.search(r"\b(?:square|rectangle)\.(?:body|vertical)\d", row["meta"].get("form", ""))]
+    assert {frame for row in plane for frame in re.findall(r"\.(body|vertical)\d", row["meta"].get("form", ""))} == {"body", "vertical"}
+    words = {"body": {(1, 0): "forward", (-1, 0): "back", (0, 1): "right", (0, -1): "left"},
+             "vertical": {(1, 0): "forward", (-1, 0): "back", (0, 1): "up", (0, -1): "down"}}
+    for row in plane:
+        text, code = row["messages"][1]["content"], row["messages"][2]["content"]
+        for axis, frame in (("right", "body"), ("up", "vertical")):
+            for table in re.findall(rf"for forward, {axis} in \[(.*)\]:", code):
+                legs = [(int(a), int(b)) for a, b in re.findall(r"\((-?\d+), (-?\d+)\)", table)]
+                said = [words[frame][((a > 0) - (a < 0), (b > 0) - (b < 0))] for a, b in legs]
+                assert re.search(r"\b" + r"\b.*?\b".join(said) + r"\b", text), (text, code)
+                if frame == "vertical":  # it climbs before it descends, never under its start height
+                    heights = [sum(b for _, b in legs[:i + 1]) for i in range(len(legs))]
+                    assert min(heights) >= 0, table
+    texts = [row["messages"][1]["content"] for row in rows]
+    assert any(re.search(r"alternately (?:north|south)-(?:east|west) and|and so on, \w+ legs in all", t) for t in texts)
+    forms = [row["meta"].get("form", "") for row in rows]
+    merge = re.compile(r"(?:^|[+/(.])(?:cond|verb)\d\(")
+    referring = [form for form in forms if re.search(r"(?:^|[+/(])(?:(?:again|ret|retpt|retr)\.|(?:hb|altb)\d)|rep\.again", form)]
+    assert referring and not any(merge.search(form) for form in referring)
+    assert any(merge.search(form) for form in forms)  # still drawn where nothing refers back
+    synthesize(SynthConfig.load(ROOT / "config/synth_moves9.yaml", {"plans": 600}), tmp_path / "r3", seed=6)
+    earlier = read(tmp_path / "r3" / "train.jsonl")
+    assert not any(re.search(r"\.(?:body|vertical)\d", row["meta"].get("form", "")) or "for forward, up in" in row["messages"][2]["content"]
+                   or re.search(r"alternately|and so on, \w+ legs in all|^alternate |, alternate ", row["messages"][1]["content"])
+                   for row in earlier)
+
+
 def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_order():
     from ro_slm_ros.synthesis.language import Composer
     sampler = TaskSampler(SamplerConfig(composition_steps={8: 1.0}), random.Random(4))
@@ -642,7 +681,13 @@ def test_the_shipped_adapters_datasets_reproduce_from_this_code(profile, tmp_pat
         pytest.skip(f"held-out sets absent here, so the dataset differs: {', '.join(missing)}")
     lora = Path(shipped_models()[profile]["lora"])
     summary = json.loads((ROOT / lora.parent / lora.name.replace(".lora.gguf", ".train.json")).read_text())
-    for name, dataset in summary["datasets"].items():
+    datasets = dict(summary["datasets"])
+    # the recipe goes on from a start adapter that the previous recipe built: its datasets too
+    start = summary["recipe"]["stages"][0].get("set", {}).get("init_adapter")
+    if start:
+        record = ROOT / Path(start).with_name(Path(start).name.replace(".lora.gguf", ".train.json"))
+        datasets.update(json.loads(record.read_text())["datasets"])
+    for name, dataset in datasets.items():
         style = dataset.get("program_style", "blocks")  # recorded since the table style could be chosen
         config = SynthConfig.load(ROOT / dataset["synth_config"], {"plans": dataset["plans"], "program_style": style})
         synthesize(config, tmp_path / name, seed=dataset["seed"])

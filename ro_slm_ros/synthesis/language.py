@@ -640,6 +640,9 @@ MORE_GERUNDS = {"strafe": "strafing", "sidestep": "sidestepping", "advance": "ad
                 "change": "changing", "reverse": "reversing", "double": "doubling", "run": "running"}
 SHAPE_HOLD = ("without turning", "keeping the current heading", "holding the heading it has",
               "with the nose kept where it points now", "without yawing at all", "never changing heading")
+# the direction words of the legs of shapes flown without turning, by bearing (tasks.Shape)
+PLANE_LEG_WORDS = {"body": {0.0: "forward", 90.0: "right", 180.0: "back", 270.0: "left"},
+                   "vertical": {0.0: "forward", 90.0: "up", 180.0: "back", 270.0: "down"}}
 SHAPE_RULES = {
     "travel": ("facing the direction of travel", "nose first on every leg", "always facing where it is going",
                "turning to face along each leg", "pointing the nose along each side"),
@@ -911,7 +914,9 @@ class Composer(Realiser):
     def c_shape(self, shape: Shape, previous: Step | None) -> tuple[str, str]:
         turn_word = "right" if shape.sense > 0 else "left"
         wise = "clockwise" if shape.sense > 0 else self.pick(("counterclockwise", "anticlockwise"))
-        if shape.frame == "body":
+        if shape.frame in PLANE_LEG_WORDS and shape.heading == "held":
+            return self._plane_shape(shape)
+        if shape.heading == "turn":
             ext = self.degrees(shape.exterior)
             if shape.kind == "rectangle":
                 w, h = shape.lengths[:2]
@@ -935,6 +940,13 @@ class Composer(Realiser):
                        f"zig-zag {axis}: {n} legs, {leg} each, alternating {angle} either side of {axis}, starting to the {side}",
                        f"fly {n} zig-zag legs of {leg} along a {axis} line, swinging {angle} each way, first toward the {side}",
                        f"do a {n}-leg zig-zag heading {axis}, legs of {leg} at {angle} to the line, beginning on the {side} side"]
+            first, second = (wrap(b) for b in shape.bearings()[:2])
+            if self.revision >= 4 and first in COMPASS_POINTS and second in COMPASS_POINTS:
+                # the legs by their own compass words: a list of bearings, never one computed from the side
+                a, b = COMPASS_POINTS[first], COMPASS_POINTS[second]
+                options += [f"zig-zag {axis}: {leg} {a}, then {leg} {b}, and so on, {n} legs in all",
+                            f"fly {n} legs of {leg}, alternately {a} and {b}, starting {a}",
+                            f"alternate {self.length_adjective(shape.lengths[0])} legs {a} and {b}, {n} of them, the first {a}"]
         elif shape.kind in ("rectangle", "square") and shape.axis_aligned and self.chance(0.35):
             dirs = [CARDINAL[wrap(b)] for b in shape.bearings()]
             legs = ", ".join(f"{self.length(l)} {w}" for l, w in zip(shape.lengths, dirs))
@@ -957,6 +969,32 @@ class Composer(Realiser):
             text = f"{text}, {rule}" if style == 0 else f"{text} ({rule})"
             tid += f".r{rid}.{style}"
         return text, tid
+
+    def _plane_shape(self, shape: Shape) -> tuple[str, str]:
+        """A square or rectangle on the drone's own axes without turning, or in the vertical plane:
+        named by its legs' directions, since no compass word or turning sense says them."""
+        words = [PLANE_LEG_WORDS[shape.frame][wrap(b)] for b in shape.bearings()]
+        if shape.kind == "square" and self.chance(0.5):
+            legs = ", ".join(words)
+        else:
+            legs = ", ".join(f"{self.length(n)} {w}" for n, w in zip(shape.lengths, words))
+        if shape.kind == "rectangle":  # "long" and "wide" would name the sides by the wrong axes here
+            a, b = (self.length(n) for n in shape.lengths[:2])
+            name = self.pick((f"a {shape.lengths[0]} by {b} rectangle", f"a rectangle of {a} by {b}"))
+        else:
+            name = self._shape_name(shape)
+        if shape.frame == "body":
+            options = [f"fly {name} on the drone's own axes, {self.pick(SHAPE_HOLD)}: {legs}",
+                       f"{self.pick(SHAPE_HOLD)}, fly {name} by going {legs}",
+                       f"fly {name} relative to the nose, never yawing: {legs}",
+                       f"trace {name} ({legs}) with the heading fixed"]
+        else:
+            options = [f"fly {name} in the vertical plane: {legs}",
+                       f"fly {name} standing upright, going {legs}",
+                       f"trace {name} on its edge, {legs}, without turning",
+                       f"fly {name} up and down in the plane of the nose: {legs}"]
+        text, tid = self._t(list(enumerate(options)))
+        return text, f"{shape.kind}.{shape.frame}{tid}"
 
     def _shape_name(self, shape: Shape) -> str:
         if shape.kind == "rectangle":
@@ -1394,7 +1432,10 @@ class Composer(Realiser):
         refers = any(isinstance(s, (Return, Retrace, Again)) or (isinstance(s, Repeat) and s.wording == "again")
                      or (isinstance(s, Turn) and s.back) or (isinstance(s, Altitude) and s.height is None)
                      for s in spec.steps)
-        merged, merged_out_of_order = self._merged(spec.steps, clauses, ids)
+        # from revision 4, no two steps said as one where a later step refers back by position ("step
+        # 5" would count the flown steps while the text then numbers one fewer)
+        merged, merged_out_of_order = ("", False) if refers and self.revision >= 4 else \
+            self._merged(spec.steps, clauses, ids)
         spoken = None if refers or merged else self._spoken(spec.steps, clauses)
         if spoken:
             text, order, reordered = spoken

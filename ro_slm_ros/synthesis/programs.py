@@ -115,6 +115,8 @@ def _offset_lines(offset: Offset, moves: bool) -> list[str]:
     return [POSITION, f"aw.fly_to([{_axis_term('x', f)}, {_axis_term('y', r)}, {_axis_term('z', u, down=True)}])"]
 
 
+# the second axis of a shape's legs in the frames that fly it without turning (the first is forward)
+PLANE_AXES = {"body": "right", "vertical": "up"}
 # the heading rules of shapes other than squares and rectangles, from the leg and the turning sense
 SHAPE_HEADING = {"travel": "math.degrees(math.atan2(dy, dx))", "tail": "math.degrees(math.atan2(dy, dx)) + 180"}
 # squares and rectangles read theirs from the next leg, as squares always have
@@ -125,13 +127,19 @@ RECTANGLE_HEADING = {"travel": LEG_HEADING["travel"], "tail": LEG_HEADING["oppos
 def _shape_lines(shape: Shape, moves: bool) -> list[str]:
     """Every shape is ``legs = [...]`` and one ``for side in range(n)`` loop over it."""
     n = shape.count
-    if shape.frame == "body":
+    if shape.heading == "turn":
         sign = "+" if shape.sense > 0 else "-"
         return [f"legs = [{', '.join(str(length) for length in shape.lengths)}]",
                 f"for side in range({n}):",
                 "    if side > 0:",
                 f"        aw.set_yaw(aw.get_yaw() {sign} {shape.exterior:g})",
                 *(f"    {line}" for line in _body_lines("legs[side]", "0", "0", moves))]
+    if shape.frame in PLANE_AXES:  # a table of the legs on the drone's own axes, as body-frame squares have
+        axis = PLANE_AXES[shape.frame]
+        table = ", ".join(f"({a:g}, {b:g})" for a, b in shape.leg_offsets())
+        right, up = ("right", "0") if axis == "right" else ("0", "up")
+        return [f"for forward, {axis} in [{table}]:",
+                *(f"    {line}" for line in _body_lines("forward", right, up, moves))]
     if shape.axis_aligned:
         offsets = [(int(north), int(east)) for north, east in shape.leg_offsets()]
         lines = ["legs = [" + ", ".join(f"({dx}, {dy})" for dx, dy in offsets) + "]"]
@@ -221,6 +229,8 @@ def describe(step: Step) -> str:
         return f"move {step.distance} m {step.direction}{where} in the {step.frame} frame"
     if isinstance(step, Offset):
         return f"move ({step.forward}, {step.right}, {step.up}) m at once in the {step.frame} frame"
+    if isinstance(step, Shape) and step.frame in PLANE_AXES and step.heading == "held":
+        return f"{step.kind} of legs {', '.join(map(str, step.lengths))} m in the {step.frame} frame, without turning"
     if isinstance(step, Shape):
         turning = "clockwise" if step.sense > 0 else "counterclockwise"
         return f"{step.kind} of legs {', '.join(map(str, step.lengths))} m in the {step.frame} frame, {turning}, heading {step.heading}"
@@ -371,7 +381,10 @@ def table_entries(steps: tuple[Step, ...]) -> list[str]:
             return out
         if isinstance(step, Shape):
             out = []
-            if step.frame == "body":
+            if step.frame in PLANE_AXES and step.heading == "held":
+                return [_entry("body", f"{a:g}", *((f"{b:g}", "0") if step.frame == "body" else ("0", f"{b:g}")))
+                        for a, b in step.leg_offsets()]
+            if step.heading == "turn":
                 for i, length in enumerate(step.lengths):
                     if i:
                         out.append(_entry("turn", f"{step.exterior * step.sense:g}"))

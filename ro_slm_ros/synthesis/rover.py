@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import random
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..contract import NOISELESS_EPSILON, wrap_delta
 from ..profiles import ROVER
@@ -59,13 +59,16 @@ class Shape:
 
     ``sense`` +1 goes counter-clockwise (left turns), -1 clockwise. ``slide`` keeps the heading and
     drives each leg sideways or backwards as needed instead of turning at the corners; a turning
-    shape turns after every leg, the last one included, so it ends facing as it started.
+    shape turns after every leg, the last one included, so it ends facing as it started. ``look``
+    (turning shapes only): at each corner, before turning for the next leg, turn ``look`` degrees
+    to look and turn back.
     """
     kind: str
     sides: tuple[float, ...]
     sense: int
     slide: bool = False
     legs: int = 0  # zig-zag legs
+    look: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -95,8 +98,9 @@ class Return:
 
 @dataclass(frozen=True)
 class Retrace:
-    """The last ``moves`` body moves undone, newest first (the sampler puts it only after body
-    moves with no turn between them); ``moves`` 1 is "come straight back" or "undo". ``to_start``:
+    """The last ``moves`` moves undone, newest first (the sampler puts it only after moves with no
+    turn between them: body moves, and compass moves with ``world_retrace``); ``moves`` 1 is "come
+    straight back" or "undo". ``to_start``:
     they are all the moves so far, so the retrace ends where the rover started."""
     moves: int
     to_start: bool = False
@@ -111,11 +115,21 @@ class FaceBack:
 class Detour:
     """Around an obstacle ahead: slide ``offset`` to one side (``side`` +1 left), drive ``length``
     forward, slide back; with ``turns``, turn 90 degrees towards the side and drive instead of
-    sliding, and turn back to the first heading at the end."""
+    sliding, and turn back to the first heading at the end. ``obstacles`` 2 (sliding only): weave
+    past two in a row, sliding across by twice the offset between them and back at the end."""
     side: int
     offset: float
     length: float
     turns: bool = False
+    obstacles: int = 1
+
+    def slides(self) -> list[tuple[float, float]]:
+        """The sliding detour's body moves (forward, left)."""
+        out = [(0.0, self.side * self.offset), (self.length, 0.0)]
+        for _ in range(self.obstacles - 1):
+            out += [(0.0, -2 * self.side * self.offset), (self.length, 0.0)]
+        sign = -1 if self.obstacles % 2 else 1
+        return out + [(0.0, sign * self.side * self.offset)]
 
 
 @dataclass(frozen=True)
@@ -230,6 +244,9 @@ def plan(steps: tuple[Step, ...]) -> list[list[float]]:
         elif isinstance(step, Shape):
             for forward, left, after in shape_legs(step):
                 body(forward, left)
+                if step.look:
+                    turn(step.look)
+                    turn(-step.look)
                 turn(after)
         elif isinstance(step, Course):
             for heading, length in step.legs:
@@ -250,9 +267,8 @@ def plan(steps: tuple[Step, ...]) -> list[list[float]]:
                 body(forward, 0.0)
             turn(step.side * 90)
         elif isinstance(step, Detour):
-            body(0.0, step.side * step.offset)
-            body(step.length, 0.0)
-            body(0.0, -step.side * step.offset)
+            for forward, left in step.slides():
+                body(forward, left)
         elif isinstance(step, Return):
             if step.position:
                 move(-x, -y)
@@ -327,10 +343,11 @@ def _step_lines(step: Step) -> list[str]:
         if step.slide or step.kind == "zigzag":
             table = ", ".join(f"({_num(f)}, {_num(left)})" for f, left, _ in legs)
             return [f"for forward, left in [{table}]:", "    gv.move(forward, left)"]
-        turn = _num(legs[0][2])
+        turns = ([f"    gv.turn({_num(step.look)})", f"    gv.turn({_num(-step.look)})"] if step.look else []) + \
+            [f"    gv.turn({_num(legs[0][2])})"]
         if len(set(step.sides)) == 1:
-            return [f"for i in range({len(legs)}):", f"    gv.move({_num(step.sides[0])}, 0)", f"    gv.turn({turn})"]
-        return [f"for side in [{', '.join(_num(s) for s in step.sides)}]:", "    gv.move(side, 0)", f"    gv.turn({turn})"]
+            return [f"for i in range({len(legs)}):", f"    gv.move({_num(step.sides[0])}, 0)", *turns]
+        return [f"for side in [{', '.join(_num(s) for s in step.sides)}]:", "    gv.move(side, 0)", *turns]
     if isinstance(step, Course):
         if step.rule == "hold":
             table = ", ".join("({}, {})".format(*map(_num, _world_offset(h, length))) for h, length in step.legs)
@@ -347,8 +364,7 @@ def _step_lines(step: Step) -> list[str]:
                 f"gv.move({_num(step.length)}, 0)", f"gv.turn({back})", f"gv.move({_num(step.offset)}, 0)",
                 f"gv.turn({turn})"]
     if isinstance(step, Detour):
-        return [f"gv.move(0, {_num(step.side * step.offset)})", f"gv.move({_num(step.length)}, 0)",
-                f"gv.move(0, {_num(-step.side * step.offset)})"]
+        return [f"gv.move({_num(forward)}, {_num(left)})" for forward, left in step.slides()]
     if isinstance(step, Repeat):
         return [f"for i in range({step.times}):"] + ["    " + line for s in step.steps for line in _step_lines(s)]
     if isinstance(step, Waypoints):
@@ -370,7 +386,8 @@ def _program_lines(steps: tuple[Step, ...]) -> list[str]:
     for index, step in enumerate(steps):
         if isinstance(step, Retrace):
             undone = [s for s in steps[:index] if isinstance(s, Drive)][-step.moves:][::-1]
-            lines += [f"gv.move({_num(-s.a)}, {_num(-s.b)})" for s in undone]
+            for s in undone:
+                lines += _step_lines(Drive(s.frame, -s.a, -s.b))
         elif isinstance(step, FaceBack):
             lines.append(f"gv.turn_to({_num(face_back_heading(*plan(steps[:index])[-1][:2]))})")
         else:
@@ -403,6 +420,12 @@ class RoverSamplerConfig:
     # repeated shape makes; the defaults draw what was drawn before these were settings
     repeat_kinds: tuple[str, ...] = ("body", "body", "turn")
     lap_counts: tuple[int, ...] = (2,)
+    # from here on, each default draws nothing: a retrace of compass moves as well as body moves;
+    # the share of sliding detours that weave past two obstacles; the share of turning polygons
+    # that look aside and back at each corner
+    world_retrace: bool = False
+    weaves: float = 0.0
+    corner_looks: float = 0.0
 
 
 def _weighted(rng: random.Random, table: dict):
@@ -457,7 +480,10 @@ class RoverSampler:
             again = len(inner) == 1 and rng.random() < 0.3
             return Repeat(inner, 2 if again else rng.choice((2, 2, 3, 3, 4)), again)
         if kind == "detour":
-            return Detour(rng.choice((1, -1)), self.distance(True), rng.choice((2.0, 2.5, 3.0, 4.0)), rng.random() < 0.35)
+            detour = Detour(rng.choice((1, -1)), self.distance(True), rng.choice((2.0, 2.5, 3.0, 4.0)), rng.random() < 0.35)
+            if not detour.turns and self.config.weaves and rng.random() < self.config.weaves:
+                detour = replace(detour, length=rng.choice((1.5, 2.0, 2.5)), obstacles=2)
+            return detour
         if kind == "return":
             roll = rng.random()
             return Return(heading=roll < 0.3) if roll < 0.85 else Return(position=False)
@@ -536,14 +562,18 @@ class RoverSampler:
         return out
 
     def undo(self, steps: list[Step]) -> Step | None:
-        """A retrace of the body moves that end ``steps`` (no turn among them), or a face-back after
-        a move; None where neither fits."""
+        """A retrace of the moves that end ``steps`` (body moves, with ``world_retrace`` compass moves
+        too; no turn among them), or a face-back after a move; None where neither fits."""
         trailing = 0
         for step in reversed(steps):
-            if not (isinstance(step, Drive) and step.frame == "body"):
+            if not (isinstance(step, Drive) and (step.frame == "body" or self.config.world_retrace)):
                 break
             trailing += 1
         if trailing and self.rng.random() < 0.7:
+            if any(step.frame == "world" for step in steps[-trailing:]):
+                # compass legs may have been said as one clause ("4 m east and then 1 m south"),
+                # which "come straight back" would undo as a whole: all of them, then
+                return Retrace(trailing, to_start=trailing == len(steps))
             moves = self.rng.randint(1, min(trailing, 3)) if self.rng.random() < 0.5 else trailing
             return Retrace(moves, to_start=moves == len(steps))
         if steps and isinstance(steps[-1], Drive):
@@ -560,7 +590,10 @@ class RoverSampler:
             a, b = rng.sample([d for d in self.config.distances_m if d >= 1.0], 2)
             return Shape("rectangle", (a, b, a, b), sense, rng.random() < 0.35)
         sides = {"square": 4, "triangle": 3, "polygon": rng.choice((5, 6, 8))}[kind]
-        return Shape(POLYGONS[sides], (self.distance(),) * sides, sense, rng.random() < 0.35)
+        shape = Shape(POLYGONS[sides], (self.distance(),) * sides, sense, rng.random() < 0.35)
+        if not shape.slide and self.config.corner_looks and rng.random() < self.config.corner_looks:
+            shape = replace(shape, look=rng.choice((1, -1)) * rng.choice((45.0, 90.0, 90.0)))
+        return shape
 
     def course(self, laps: bool = False) -> Course:
         rng = self.rng
@@ -721,7 +754,8 @@ class RoverWording:
         legs under one verb ("go 2 m north, 2 m east, then 1 m south") or as bare
         sentences ("North 1. East 3."), counts ("three rounds of: ...", "..., twice over"), short
         heading rules ("heading held", "nose leading"), fractions
-        of a turn, "together" for two axes, and "your opening move / closing move" orders."""
+        of a turn, "together" for two axes, and "your opening move / closing move" orders; revision 3
+        also calls a square course on its corner a diamond."""
         self.rng = rng
         self.revision = revision
 
@@ -866,6 +900,14 @@ class RoverWording:
             return (f"{verb} {name} {hold}, going {directions}", f"{form}-slide"
                     ) if rng.random() < 0.6 else (f"{hold}, {verb} {name}: {directions}", f"{form}-slide2")
         sense, sense_form = rng.choice(SENSE_WORDS[shape.sense])
+        if shape.look:
+            way, angle = "left" if shape.look > 0 else "right", self.angle(shape.look)
+            look, look_form = rng.choice((
+                (f"and at each corner, before turning for the next side, look {way} {angle} and back", "lk1"),
+                (f"pausing at each corner, before the turn, to look {angle} {way} and back again", "lk2"),
+                (f"checking {way} at each corner before turning: turn {angle} {way}, turn back, then make the corner turn",
+                 "lk3")))
+            return f"{verb} {name}, {sense}, {look}", f"{form}-{sense_form}-{look_form}"
         return f"{verb} {name}, {sense}", f"{form}-{sense_form}"
 
     def course(self, course: Course) -> tuple[str, str]:
@@ -881,8 +923,11 @@ class RoverWording:
                             (f"{len(lengths)} zig-zag legs of {side}", "c10")),
                  "figure-8": ((f"a figure-8 of two {side} squares that meet at the start", "c11"),
                               (f"a figure eight made of two squares with {side} sides, touching at the start", "c12"))}
-        name, form = rng.choice(names[course.name])
         headings = [h for h, _ in course.legs]
+        if self.revision >= 3 and course.name == "square" and headings[0] % 90:  # a square on its corner
+            names = {**names, "square": names["square"] + ((f"a diamond, {side} per side", "c13"),
+                                                           (f"a diamond with {side} sides", "c14"))}
+        name, form = rng.choice(names[course.name])
         if all(h % 45 == 0 for h in headings):
             words = [_compass_name(h) for h in headings]
             if course.name == "figure-8":
@@ -1007,6 +1052,14 @@ class RoverWording:
                  "dt1"),
                 (f"drive round {thing} with turns: {side} 90, forward {o}, {other} 90, forward {length}, "
                  f"{other} 90, forward {o}, then {side} 90 to face the way you were going", "dt2")))
+        if detour.obstacles == 2:
+            things = rng.choice(("two boxes", "two cones", "two crates", "two chairs"))
+            twice = self.number(2 * detour.offset)
+            return rng.choice((
+                (f"{things} stand in a row ahead: weave past them by sliding {o} {side}, driving {length} forward, "
+                 f"sliding {twice} {other}, driving {length} forward and sliding {o} {side} to get back onto your line", "dw1"),
+                (f"slalom round {things} in front: {o} {side}, {length} ahead, {twice} {other}, {length} ahead, "
+                 f"then {o} {side} again", "dw2")))
         # the obstacle's distance is said but is not a move of its own
         near = self.number(rng.choice([d for d in (1.0, 1.5, 2.0) if d < detour.length]))
         return rng.choice((

@@ -149,8 +149,12 @@ class Shape:
       ``heading`` is the rule applied on every leg: "held" (no turning), "travel" (face the leg),
       "tail" (tail first), "inward" (face the shape's inside, perpendicular to the leg) or
       "outward" (face away from it).
-    * body frame (``heading`` "turn"): fly forward each leg and turn by the exterior angle, toward
+    * body frame, ``heading`` "turn": fly forward each leg and turn by the exterior angle, toward
       ``sense``, at each corner.
+    * body frame, ``heading`` "held" (squares and rectangles): the legs run along the drone's own
+      axes without turning, ``start`` and the bearings clockwise from the nose (90 is right).
+    * vertical frame (squares and rectangles, ``heading`` "held"): the legs run in the plane of the
+      nose and the vertical, bearing 0 forward, 90 up, 180 back, 270 down.
 
     A zig-zag has ``count`` legs, alternating ``angle`` degrees either side of the line ``start``,
     the first toward ``sense`` (+1: the right of the line).
@@ -160,7 +164,7 @@ class Shape:
     start: float = 0.0
     sense: int = 1
     heading: str = "held"
-    frame: str = "world"
+    frame: str = "world"      # world, body, vertical
     angle: int | None = None  # zig-zag only
     computed: bool = False  # the program works out each leg's bearing (start + side * exterior) instead of listing them
 
@@ -183,7 +187,8 @@ class Shape:
         return all(b % 90 == 0 for b in self.bearings())
 
     def leg_offsets(self) -> list[tuple[float, float]]:
-        """World (north, east) metres of each leg."""
+        """Each leg's metres: (north, east) in the world frame, (forward, right) in the body frame,
+        (forward, up) in the vertical frame."""
         out = []
         for bearing, length in zip(self.bearings(), self.lengths):
             if bearing % 90 == 0:
@@ -357,11 +362,17 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
                     offset = Move(step.frame, leg, step.side).body_offset()
                     move(offset, step.frame)
         elif isinstance(step, Shape):
-            if step.frame == "body":
+            if step.heading == "turn":
                 for i, length in enumerate(step.lengths):
                     if i:
                         turn_to(yaw + step.exterior * step.sense)
                     move((float(length), 0.0, 0.0), "body")
+            elif step.frame == "body":
+                for forward, right in step.leg_offsets():
+                    move((forward, right, 0.0), "body")
+            elif step.frame == "vertical":
+                for forward, up in step.leg_offsets():
+                    move((forward, 0.0, up), "body")
             else:
                 for (north, east), heading in zip(step.leg_offsets(), step.leg_headings()):
                     if heading is not None:
@@ -444,6 +455,9 @@ class SamplerConfig:
     # equal-sided shapes off the axes compute each leg's bearing in the program (Shape.computed)
     # instead of listing it; draws nothing
     computed_bearings: bool = False
+    # share of squares and rectangles flown without turning along the drone's own axes or in the
+    # vertical plane (Shape frames "body" with heading "held", and "vertical"); at 0 no draw is made
+    plane_shapes: float = 0.0
 
 
 # Distances operators give that distance_m (whole metres, 2 to 12 in the moves mixes) leaves out.
@@ -729,6 +743,11 @@ class TaskSampler:
         else:
             sides = rng.choice(config.polygon_sides) if kind == "polygon" else SHAPE_SIDES[kind]
             lengths = (self.distance(),) * sides
+        if kind in ("square", "rectangle") and config.plane_shapes and rng.random() < config.plane_shapes:
+            frame = rng.choice(("body", "vertical"))
+            if frame == "vertical":  # up before down: a first leg down could take it under its start
+                start, sense = rng.choice(((90.0, 1), (90.0, -1), (0.0, 1), (180.0, -1)))
+            return Shape(kind, lengths, start, sense, "held", frame=frame)
         if rng.random() < config.composition_body_shapes:
             return Shape(kind, lengths, 0.0, sense, "turn", frame="body")
         if kind != "rectangle" and config.shape_diagonal_starts and rng.random() < config.shape_diagonal_starts:
