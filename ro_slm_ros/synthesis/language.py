@@ -914,7 +914,7 @@ class Composer(Realiser):
     def c_shape(self, shape: Shape, previous: Step | None) -> tuple[str, str]:
         turn_word = "right" if shape.sense > 0 else "left"
         wise = "clockwise" if shape.sense > 0 else self.pick(("counterclockwise", "anticlockwise"))
-        if shape.frame in PLANE_LEG_WORDS and shape.heading == "held":
+        if shape.along_body_axes:
             return self._plane_shape(shape)
         if shape.heading == "turn":
             ext = self.degrees(shape.exterior)
@@ -1357,9 +1357,10 @@ class Composer(Realiser):
         if conditions and (not pairs or self.chance(0.5)):
             i = self.pick(conditions)
             where, move = self._heading_words(steps[i]), clauses[i + 1]
-            facing = f"on {where}" if steps[i].as_heading_number else f"facing {where}"
-            options = [(f"{move} once you are {facing}", True), (f"once you're {'on' if steps[i].as_heading_number else 'pointing'} {where}, {move}", False),
-                       (f"with the nose {'on' if steps[i].as_heading_number else 'pointing'} {where}, {move}", False)]
+            number = steps[i].as_heading_number  # "on heading 270", never "facing heading 270"
+            facing, pointing = ("on", "on") if number else ("facing", "pointing")
+            options = [(f"{move} once you are {facing} {where}", True), (f"once you're {pointing} {where}, {move}", False),
+                       (f"with the nose {pointing} {where}, {move}", False)]
             k = self.rng.randrange(len(options))
             clauses[i:i + 2] = [options[k][0]]
             ids[i:i + 2] = [f"cond{k}({ids[i]}+{ids[i + 1]})"]

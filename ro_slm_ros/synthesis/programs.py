@@ -134,7 +134,7 @@ def _shape_lines(shape: Shape, moves: bool) -> list[str]:
                 "    if side > 0:",
                 f"        aw.set_yaw(aw.get_yaw() {sign} {shape.exterior:g})",
                 *(f"    {line}" for line in _body_lines("legs[side]", "0", "0", moves))]
-    if shape.frame in PLANE_AXES:  # a table of the legs on the drone's own axes, as body-frame squares have
+    if shape.along_body_axes:  # a table of the legs on the drone's own axes, as body-frame squares have
         axis = PLANE_AXES[shape.frame]
         table = ", ".join(f"({a:g}, {b:g})" for a, b in shape.leg_offsets())
         right, up = ("right", "0") if axis == "right" else ("0", "up")
@@ -229,7 +229,7 @@ def describe(step: Step) -> str:
         return f"move {step.distance} m {step.direction}{where} in the {step.frame} frame"
     if isinstance(step, Offset):
         return f"move ({step.forward}, {step.right}, {step.up}) m at once in the {step.frame} frame"
-    if isinstance(step, Shape) and step.frame in PLANE_AXES and step.heading == "held":
+    if isinstance(step, Shape) and step.along_body_axes:
         return f"{step.kind} of legs {', '.join(map(str, step.lengths))} m in the {step.frame} frame, without turning"
     if isinstance(step, Shape):
         turning = "clockwise" if step.sense > 0 else "counterclockwise"
@@ -381,9 +381,8 @@ def table_entries(steps: tuple[Step, ...]) -> list[str]:
             return out
         if isinstance(step, Shape):
             out = []
-            if step.frame in PLANE_AXES and step.heading == "held":
-                return [_entry("body", f"{a:g}", *((f"{b:g}", "0") if step.frame == "body" else ("0", f"{b:g}")))
-                        for a, b in step.leg_offsets()]
+            if step.along_body_axes:
+                return [_entry("body", *(f"{v:g}" for v in offset)) for offset in step.body_offsets()]
             if step.heading == "turn":
                 for i, length in enumerate(step.lengths):
                     if i:

@@ -70,6 +70,10 @@ class Shape:
     legs: int = 0  # zig-zag legs
     look: float = 0.0
 
+    def corner_turns(self, after: float) -> list[float]:
+        """The turns at a corner whose turn for the next leg is ``after``: the look and back first."""
+        return ([self.look, -self.look] if self.look else []) + [after]
+
 
 @dataclass(frozen=True)
 class Course:
@@ -244,10 +248,8 @@ def plan(steps: tuple[Step, ...]) -> list[list[float]]:
         elif isinstance(step, Shape):
             for forward, left, after in shape_legs(step):
                 body(forward, left)
-                if step.look:
-                    turn(step.look)
-                    turn(-step.look)
-                turn(after)
+                for delta in step.corner_turns(after):
+                    turn(delta)
         elif isinstance(step, Course):
             for heading, length in step.legs:
                 if step.rule == "hold":
@@ -343,8 +345,7 @@ def _step_lines(step: Step) -> list[str]:
         if step.slide or step.kind == "zigzag":
             table = ", ".join(f"({_num(f)}, {_num(left)})" for f, left, _ in legs)
             return [f"for forward, left in [{table}]:", "    gv.move(forward, left)"]
-        turns = ([f"    gv.turn({_num(step.look)})", f"    gv.turn({_num(-step.look)})"] if step.look else []) + \
-            [f"    gv.turn({_num(legs[0][2])})"]
+        turns = [f"    gv.turn({_num(delta)})" for delta in step.corner_turns(legs[0][2])]
         if len(set(step.sides)) == 1:
             return [f"for i in range({len(legs)}):", f"    gv.move({_num(step.sides[0])}, 0)", *turns]
         return [f"for side in [{', '.join(_num(s) for s in step.sides)}]:", "    gv.move(side, 0)", *turns]

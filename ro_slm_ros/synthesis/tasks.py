@@ -186,6 +186,17 @@ class Shape:
     def axis_aligned(self) -> bool:
         return all(b % 90 == 0 for b in self.bearings())
 
+    @property
+    def along_body_axes(self) -> bool:
+        """Flown without turning on the drone's own axes (body frame) or in the vertical plane."""
+        return self.frame in ("body", "vertical") and self.heading == "held"
+
+    def body_offsets(self) -> list[tuple[float, float, float]]:
+        """(forward, right, up) metres of each leg of a shape flown ``along_body_axes``."""
+        if self.frame == "body":
+            return [(forward, right, 0.0) for forward, right in self.leg_offsets()]
+        return [(forward, 0.0, up) for forward, up in self.leg_offsets()]
+
     def leg_offsets(self) -> list[tuple[float, float]]:
         """Each leg's metres: (north, east) in the world frame, (forward, right) in the body frame,
         (forward, up) in the vertical frame."""
@@ -367,12 +378,9 @@ def expected_transitions(steps: tuple[Step, ...]) -> list[list[float]]:
                     if i:
                         turn_to(yaw + step.exterior * step.sense)
                     move((float(length), 0.0, 0.0), "body")
-            elif step.frame == "body":
-                for forward, right in step.leg_offsets():
-                    move((forward, right, 0.0), "body")
-            elif step.frame == "vertical":
-                for forward, up in step.leg_offsets():
-                    move((forward, 0.0, up), "body")
+            elif step.along_body_axes:
+                for offset in step.body_offsets():
+                    move(offset, "body")
             else:
                 for (north, east), heading in zip(step.leg_offsets(), step.leg_headings()):
                     if heading is not None:
