@@ -1,41 +1,28 @@
 # roslm recipe config/recipe_moves.yaml --out runs/moves   (make model)
 #
-# The shipped drone adapter: the adapter shipped before it (the mean of the eighteenth and
-# nineteenth moves stages at rank 32, rebuilt by config/recipe_moves_mean1819.yaml and copied to
-# config/start_adapter/ro-slm-smollm2-135m-moves-mean1819.lora.gguf with its training summary)
-# continued on four stages of 1,200 fresh pairs each, under the "moves" prompt: two of
-# config/synth_moves9.yaml (wording revision 3; seeds 33, 34) and two of config/synth_moves10.yaml
-# (wording revision 4, squares and rectangles on the drone's own axes and in the vertical plane;
-# seeds 35, 36). The export is the exact mean of the last two, re-factored to rank 32. About 8 to
-# 16 minutes a stage on this 2-core CPU.
+# The shipped drone adapter: the adapter shipped before it (the mean of the twenty-second and
+# twenty-third moves stages at rank 32, rebuilt by config/recipe_moves_mean2223.yaml and copied to
+# config/start_adapter/ro-slm-smollm2-135m-moves-mean2223.lora.gguf with its training summary)
+# continued on two stages of 1,200 fresh pairs each of config/synth_moves11.yaml (more repetition,
+# repeated groups of up to four steps with compass headings among them; seeds 37, 38) under the
+# "moves" prompt. The export is the exact mean of the two, re-factored to rank 32. About 8 to 16
+# minutes a stage on this 2-core CPU.
 base: ""                  # the shipped GGUF base (models/default.yaml)
 prompt_style: moves
 stages:
-  - name: moves20
-    synth: {config: config/synth_moves9.yaml, seed: 33}
+  - name: moves24
+    synth: {config: config/synth_moves11.yaml, seed: 37}
     train: config/train_sft.yaml
-    set: {init_adapter: config/start_adapter/ro-slm-smollm2-135m-moves-mean1819.lora.gguf, max_train_examples: 1200,
+    set: {init_adapter: config/start_adapter/ro-slm-smollm2-135m-moves-mean2223.lora.gguf, max_train_examples: 1200,
           batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40, checkpoint_every: 10,
-          keep_checkpoints: 3, seed: 33}
-  - name: moves21
-    synth: {config: config/synth_moves9.yaml, seed: 34}
+          keep_checkpoints: 3, seed: 37}
+  - name: moves25
+    synth: {config: config/synth_moves11.yaml, seed: 38}
     train: config/train_sft.yaml
-    init_from: moves20
+    init_from: moves24
     set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
-          checkpoint_every: 10, keep_checkpoints: 3, seed: 34}
-  - name: moves22
-    synth: {config: config/synth_moves10.yaml, seed: 35}
-    train: config/train_sft.yaml
-    init_from: moves21
-    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
-          checkpoint_every: 10, keep_checkpoints: 3, seed: 35}
-  - name: moves23
-    synth: {config: config/synth_moves10.yaml, seed: 36}
-    train: config/train_sft.yaml
-    init_from: moves22
-    set: {max_train_examples: 1200, batch_size: 8, learning_rate: 0.0005, warmup_steps: 4, val_examples: 40,
-          checkpoint_every: 10, keep_checkpoints: 3, seed: 36}
+          checkpoint_every: 10, keep_checkpoints: 3, seed: 38}
 export:
-  adapters: [moves22, moves23]   # their exact mean
+  adapters: [moves24, moves25]   # their exact mean
   rank: 32
   out: model.lora.gguf

@@ -1,6 +1,6 @@
 # roslm recipe config/recipe_moves_mean1819.yaml --out runs/moves_mean1819
 #
-# The start adapter of config/recipe_moves.yaml (config/start_adapter/ro-slm-smollm2-135m-moves-mean1819.lora.gguf),
+# The start adapter of config/recipe_moves_mean2223.yaml (config/start_adapter/ro-slm-smollm2-135m-moves-mean1819.lora.gguf),
 # shipped before it: the adapter shipped before the moves10/moves11 mean (the mean of the
 # fourth and fifth moves stages at rank 32, rebuilt by config/recipe_moves_mean45.yaml and copied to
 # config/start_adapter/ro-slm-smollm2-135m-moves-mean45.lora.gguf with its training summary)

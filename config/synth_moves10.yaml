@@ -1,4 +1,4 @@
-# roslm synth settings for the twentieth to twenty-third moves stages (config/recipe_moves.yaml):
+# roslm synth settings for the twenty-second and twenty-third moves stages (config/recipe_moves_mean2223.yaml):
 # config/synth_moves9.yaml's mix under wording revision 4 (language.Composer: a zig-zag's legs said
 # by their own compass words, "alternately north-east and north-west"; no two steps said as one
 # where a later step refers back by position) with squares and rectangles flown without turning

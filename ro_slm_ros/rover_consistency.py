@@ -32,14 +32,16 @@ each only where the reading is unambiguous:
   needs its corner turns of the exterior angle that way round and its sides driven forward ("tail
   first": backward); sides listed after the shape ("forward, left, back, right") are its legs.
 * waypoints: points written as coordinates, "(2, 1), then (4, 3)", in a sentence that calls them
-  waypoints, points, positions or coordinates, are odom metres (east, north) from the start; the
-  plan's path passes within 0.3 m of each, in the order given unless the text reorders its steps or
-  allows any order.
+  waypoints, points, positions or coordinates, are odom metres (east, north) from the start, and so
+  are places given from the start ("the point 2 m east and 1 m south of the start"; "... of it" is not
+  read); the plan's path passes within 0.3 m of each, in the order given unless the text reorders its
+  steps or allows any order. A change of length ("each leg 0.5 m longer") states no move.
 * a closing heading: a text whose last clause only faces a heading ("..., and face north", "end up
   facing east", "a yaw of -90") and nothing reorders ends at that heading.
 * and where every clause of the instruction is read and every repetition's scope is certain: no more
   moves than the instruction states, and an instruction made only of closed shapes ends where it
-  began, going round the stated way ("clockwise") when it says which.
+  began, going round the stated way ("clockwise") when it says which; one shape is gone round once
+  for each time it is stated (a pentagon whose corners turn 144 degrees is a star that goes round twice).
 
 It never claims more than it can see: a clause with a word it does not know states nothing (and turns
 the last two checks off), a text that corrects or negates itself ("no, make it 3 m", "not",
@@ -113,6 +115,15 @@ _FRAME_PHRASE = re.compile(
 # "the starting point", "on the spot" or "point north" do not.
 _WAYPOINT_WORD = re.compile(r"\b(?:waypoints?|points|positions|coordinates|locations)\b")
 _POINT_PAIR = re.compile(rf"\(\s*(-?\s?{_NUM})\s*,\s*(-?\s?{_NUM})\s*\)")
+# "the point 2 m east and 1 m south of the start": a place given from the start (odom metres); "... of
+# it" may mean the start or the place before, so it is not read.
+_START_PLACE = (r"(?:(?:the|your) start(?:ing (?:point|spot|position|place|pose))?|where you (?:started|began)"
+                r"|the origin|home)")
+_OFFSET_POINT = re.compile(rf"{_DIST} (?:to the )?{_POINT}(?:wards?)?(?:,? and {_DIST} (?:to the )?{_POINT}(?:wards?)?)?"
+                           rf" of (?:(?P<start>{_START_PLACE})|it)\b")
+# "each leg 0.5 m longer", "growing by half a metre": a change of length, not a move of its own; a
+# word the check does not know, so that the clause states nothing.
+_GROWTH = re.compile(rf"\b(?:grow\w*|increas\w*|lengthen\w*|longer|shorter) by {_DIST}|{_DIST} (?:longer|shorter)\b")
 _ANY_ORDER = re.compile(r"\b(?:in )?(?:any|whichever|whatever) order\b")
 _ORDER = re.compile(r"\b(?:before|first|prior|beforehand|earlier|previous|previously|opening|closing|last step"
                     r"|last move|in between)\b|\bafter(?! (?:that|this|which)\b)")
@@ -439,11 +450,16 @@ def read(instruction: str) -> Reading | None:
     text = _rover_normalize(instruction)
     if len(text) > 2000 or _UNREADABLE.search(_blank(_HOW, text)):
         return None
-    waypoints = [(float(m[1].replace(" ", "")), float(m[2].replace(" ", "")))
-                 for sentence in _sentences(text) if _WAYPOINT_WORD.search(sentence)
-                 for m in _POINT_PAIR.finditer(sentence)]
+    waypoints = []
+    for sentence in _sentences(text):
+        found = [(m.start(), _offset_point(m)) for m in _OFFSET_POINT.finditer(sentence) if m["start"]]
+        if _WAYPOINT_WORD.search(sentence):
+            found += [(m.start(), (float(m[1].replace(" ", "")), float(m[2].replace(" ", ""))))
+                      for m in _POINT_PAIR.finditer(sentence)]
+        waypoints += [point for _, point in sorted(found)]
     if waypoints:
         text = _POINT_PAIR.sub("the place", text)  # a word that states nothing ("point" would face)
+    text = _GROWTH.sub("growing", _OFFSET_POINT.sub("the place", text))
     clauses: list[_Clause] = []
     for index, sentence in enumerate(_sentences(text)):
         steps = [_bare_numbers(step) for step in _steps(sentence)]
@@ -484,6 +500,16 @@ def read(instruction: str) -> Reading | None:
         reading.return_last = not any(c.moves or c.shape or not c.read for c in later) and reading.ordered
     reading.complete = certain and all(clause.read for clause in clauses)
     return reading
+
+
+def _offset_point(match: re.Match) -> tuple[float, float]:
+    """(east, north) metres from the start of an ``_OFFSET_POINT``."""
+    east = north = 0.0
+    for distance, word in ((match[1], match[2]), (match[3], match[4])):
+        if distance is not None:
+            ux, uy = _WORLD_UNIT[_compass_name(word)]
+            east, north = east + float(distance) * ux, north + float(distance) * uy
+    return round(east, 6), round(north, 6)
 
 
 def _rover_normalize(instruction: str) -> str:
@@ -1148,7 +1174,24 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
                     way = "counter-clockwise (left)" if sign > 0 else "clockwise (right)"
                     findings.append(Finding("shape", f"the instruction asks for a {reading.shapes[0][0].name} "
                                                      f"driven {way}, but the plan goes round the other way"))
+                elif len(reading.shapes) == 1 and (rounds := _rounds([motions[i] for i in moving])) is not None \
+                        and abs(rounds) != reading.shapes[0][1]:
+                    shape, times = reading.shapes[0]
+                    findings.append(Finding("shape", f"the instruction asks for a {shape.name}"
+                                                     f"{f' {times} times' if times > 1 else ''}, but the plan's "
+                                                     f"path goes round {abs(rounds)} times (a star, or a lap too many)"))
     return findings
+
+
+def _rounds(moves: list[_Motion]) -> int | None:
+    """How many times a closed path of straight ``moves`` goes round (its travel direction's total
+    turn over 360, counter-clockwise positive: 1 for a simple polygon, 2 for a pentagram); None where a
+    move doubles back on the one before, which goes round neither way."""
+    directions = [math.degrees(math.atan2(m.delta[1], m.delta[0])) for m in moves]
+    turns = [wrap_delta(b - a) for a, b in zip(directions, directions[1:] + directions[:1])]
+    if not turns or any(abs(abs(t) - 180.0) < 1.0 for t in turns):
+        return None
+    return round(sum(turns) / 360.0)
 
 
 def _nearest_on_leg(point: tuple[float, float], leg: tuple[Pose, Pose]) -> tuple[float, float]:

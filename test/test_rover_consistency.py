@@ -141,10 +141,25 @@ CORRECT = [
     ("Visit the points (0, 1) and (1, 0) in any order, then come home.",
      "gv.move_to(1, 0)\ngv.move_to(0, 1)\ngv.move_to(0, 0)"),
     ("Go to the spot (0, 2) north of the start.", "gv.move_to(0, 2)"),  # a spot, not a list of points
+    # places given from the start: reached, not driven as moves of those lengths
+    ("Drive straight to the point 2 m east and 2 m south of the start, then to the point 4 m east and 1.5 m "
+     "north of the start.", "gv.move_to(2, -2)\ngv.move_to(4, 1.5)"),
+    ("Drive to the point 3 m north-east of where you started.", "gv.move_to(2.1213, 2.1213)"),
+]
+
+# Correct programs for instructions with parts the check leaves unread, on purpose: no finding, and
+# no fault planted in them (what is unread cannot catch one).
+PARTLY_READ = [
+    ("Go to the spot one metre west and four metres south of your starting point, then to one metre south "
+     "and 2.5 m east of it.", "gv.move_to(-1, -4)\ngv.move_to(2.5, -1)"),  # "of it": the start, or the spot?
+    ("Drive an outward square spiral facing the direction of travel: legs west, north, east, south and round "
+     "again, the first one metre long and each leg 0.5 m longer than the one before, 5 legs in all.",
+     "for heading, length in [(180, 1), (90, 1.5), (0, 2), (-90, 2.5), (180, 3)]:\n    gv.turn_to(heading)\n"
+     "    gv.move(length, 0)"),  # a change of length, not a move of 0.5 m
 ]
 
 
-@pytest.mark.parametrize("instruction, program", CORRECT)
+@pytest.mark.parametrize("instruction, program", CORRECT + PARTLY_READ)
 def test_a_correct_program_has_no_finding(instruction, program):
     assert check(instruction, plan_of(program)) == []
 
@@ -184,6 +199,11 @@ FAULTS = [
      "gv.move(1, 0)\ngv.move(0, -1)\ngv.move(1, 0)\ngv.move(0, 1)", "shape"),  # a leg reversed: open
     ("Drive an equilateral triangle with 1 m sides, turning left.",
      "for i in range(3):\n    gv.move(1, 0)\n    gv.turn(-120)", "turn"),
+    ("Drive straight to the point 2 m east and 2 m south of the start, then to the point 4 m east and 1.5 m "
+     "north of the start.", "gv.move_to(4, 1.5)\ngv.move_to(2, -2)", "waypoint"),  # out of order
+    ("Drive to the point 2 m east and 1 m north of the start.", "gv.move_to(1, 2)", "waypoint"),  # axes swapped
+    ("Pentagon, 2 m edges, left turns, nose leading.",  # two turns at each corner: a pentagram
+     "for i in range(5):\n    gv.move(2, 0)\n    gv.turn(72)\n    gv.turn(72)", "shape"),
     ("Go north 1 m and east 1 m in one move.", "gv.move_to(1, -1)", "direction"),
     ("Turn left 90 degrees.", "gv.turn(90)\ngv.move(1, 0)", "steps"),  # a move nobody asked for
     ("Left 90, forward 2, right 1.", "gv.turn(90)\ngv.move(2, 0)\ngv.move(0, 1)", "direction"),
@@ -363,7 +383,7 @@ def test_planted_faults_in_the_own_cases_are_caught():
     rates = _rates([(instruction, plan_of(program).actions, [plan_of(program).actions])
                     for instruction, program in CORRECT])
     print({kind: f"{hits}/{total}" for kind, (hits, total) in rates.items()})
-    # measured: 155/167, 162/167, 58/74
+    # measured: 170/183, 173/183, 63/76
     for kind, floor in {"negated move": 0.88, "scaled move": 0.93, "swapped turn": 0.75}.items():
         hits, total = rates[kind]
         assert hits / total >= floor, (kind, hits, total)

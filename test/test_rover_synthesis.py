@@ -280,3 +280,31 @@ def test_rover_wording_revision_three_appears_only_where_the_config_sets_it_and_
     synthesize(SynthConfig.load(ROOT / "config/synth_rover4.yaml", {"plans": 300}), tmp_path / "r4", seed=5)
     older = [json.loads(line) for line in (tmp_path / "r4" / "train.jsonl").read_text().splitlines()]
     assert not any(k in row["meta"]["form"] for row in older for k in ("dw1", "dw2", "-lk", "c13", "c14"))
+
+
+def test_rover_wording_revision_four_says_again_counts_and_group_counts_after_them(tmp_path):
+    """config/synth_rover6.yaml: repeats said as done once and then again a number of times ("...,
+    and repeat that twice more": three in all), each in a sentence of its own, and groups of two with
+    their count after them ("...; do both twice"); every pair verifies, and config/synth_rover5.yaml
+    draws none of them."""
+    config = SynthConfig.load(ROOT / "config/synth_rover6.yaml", {"plans": 500})
+    stats = synthesize(config, tmp_path / "r6", seed=6)
+    assert stats["verification"]["failed"] == 0
+    rows = [json.loads(line) for line in (tmp_path / "r6" / "train.jsonl").read_text().splitlines()]
+    for row in rows:
+        assert rehearse(row["messages"][2]["content"], profile=ROVER).error is None, row["messages"][2]["content"]
+    forms = " ".join(row["meta"]["form"] for row in rows)
+    for form in ("ag4[", "ag5[", "ag6[", "ag7[", "rp7[", "rp8["):
+        assert form in forms, form
+    wording = rover.RoverWording(random.Random(0), revision=4)
+    for times, more in ((3, "twice more|two more times"), (4, "three more times")):
+        for _ in range(20):
+            text, _ = wording.repeat(Repeat((Drive("body", 0.0, 1.0),), times, again=True))
+            assert re.search(more, text), text
+    for _ in range(20):  # a repeat said with its count after it has a sentence of its own
+        text, _, _ = wording.sequence((Turn(by=90), Repeat((Drive("body", 0.0, 1.0),), 3, again=True), Turn(by=-90)))
+        repeated = [part for part in re.split(r"(?<=\.) ", text) if "more" in part]
+        assert len(repeated) == 1 and not re.search(r"90|quarter", repeated[0]), text
+    synthesize(SynthConfig.load(ROOT / "config/synth_rover5.yaml", {"plans": 300}), tmp_path / "r5", seed=6)
+    older = " ".join(json.loads(line)["meta"]["form"] for line in (tmp_path / "r5" / "train.jsonl").read_text().splitlines())
+    assert not any(form in older for form in ("ag4[", "ag5[", "ag6[", "ag7[", "rp7[", "rp8["))

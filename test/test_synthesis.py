@@ -654,6 +654,38 @@ def test_wording_revision_four_forms_each_appear_and_every_pair_verifies(tmp_pat
                    for row in earlier)
 
 
+def test_wording_revision_five_groups_of_up_to_four_steps_with_headings_say_their_count_after_them(tmp_path):
+    """config/synth_moves11.yaml repeats groups of up to four steps, compass headings among them
+    (each heading other than the group's heading before it); under wording revision 5 a group of
+    several steps says its count only after it ("...; do those four steps twice"), and every pair
+    verifies. Revision 4 still says some groups count first."""
+    config = SynthConfig.load(ROOT / "config/synth_moves11.yaml", {"plans": 600})
+    stats = synthesize(config, tmp_path, seed=8)
+    assert stats["verification"]["failed"] == 0
+    rows = read(tmp_path / "train.jsonl")
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+    sampler = TaskSampler(config.sampler, random.Random(8))
+    shapes = set()
+    for _ in range(600):
+        group = sampler._repeat()
+        shapes.add(tuple("heading" if isinstance(s, Turn) and s.to is not None else "turn" if isinstance(s, Turn)
+                         else "move" for s in group.body))
+        headings = [s.to for s in group.body if isinstance(s, Turn) and s.to is not None]
+        assert all(a != b for a, b in zip(headings, headings[1:])), group
+    assert {("heading", "move", "heading", "move"), ("move",) * 4, ("move", "turn", "move")} <= shapes
+    texts = [row["messages"][1]["content"] for row in rows]
+    assert any(re.search(r"\bthose (?:four|4) steps\b", t) for t in texts)
+    from ro_slm_ros.synthesis.language import Composer
+    group = Repeat((Turn(to=90.0), Move("body", "forward", 6), Turn(to=0.0), Move("body", "forward", 6)), 2, scoped=True)
+    for revision, count_first in ((5, False), (4, True)):
+        composer = Composer(random.Random(2), revision=revision)
+        said = {composer.c_repeat(group, None)[0] for _ in range(300)}
+        first = {t for t in said if re.match(r"(?:repeat |do the following |twice|two |2 )", t)}
+        assert bool(first) == count_first, (revision, first)
+        assert all(re.search(r"\bthose (?:four|4) steps\b", t) for t in said - first), said
+
+
 def test_sequences_of_one_and_eight_steps_and_clause_orders_keep_the_flight_order():
     from ro_slm_ros.synthesis.language import Composer
     sampler = TaskSampler(SamplerConfig(composition_steps={8: 1.0}), random.Random(4))

@@ -390,9 +390,11 @@ def test_the_recipes_resolve():
     text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
     shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
-    assert shipped.prompt_style == "moves" and "moves22 + moves23 -> export/model.lora.gguf" in recipe.describe(
+    assert shipped.prompt_style == "moves" and "moves24 + moves25 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_moves.yaml")  # the mean of its last two stages
-    mean1819 = recipe.load_recipe(config / "recipe_moves_mean1819.yaml")  # what made its start adapter
+    mean2223 = recipe.load_recipe(config / "recipe_moves_mean2223.yaml")  # what made its start adapter
+    assert "moves22 + moves23 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean2223.yaml")
+    mean1819 = recipe.load_recipe(config / "recipe_moves_mean1819.yaml")  # and that one's
     assert "moves18 + moves19 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean1819.yaml")
     mean45 = recipe.load_recipe(config / "recipe_moves_mean45.yaml")  # and that one's
     assert "moves4 + moves5 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean45.yaml")
@@ -402,6 +404,9 @@ def test_the_recipes_resolve():
     assert rover.profile == "rover" and "rover17 + rover18 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_rover.yaml")
     assert (config.parent / rover.stages[0]["set"]["init_adapter"]).is_file()
+    continued = recipe.load_recipe(config / "recipe_rover1920.yaml")  # the shipped rover adapter continued (not shipped)
+    assert "rover19 + rover20 -> export/model.lora.gguf" in recipe.describe(config / "recipe_rover1920.yaml")
+    assert (config.parent / continued.stages[0]["set"]["init_adapter"]).is_file()
     mean1516 = recipe.load_recipe(config / "recipe_rover_mean1516.yaml")  # what made the rover recipe's start adapter
     assert "rover15 + rover16 -> export/model.lora.gguf" in recipe.describe(config / "recipe_rover_mean1516.yaml")
     assert (config.parent / mean1516.stages[0]["set"]["init_adapter"]).is_file()
@@ -412,7 +417,8 @@ def test_the_recipes_resolve():
     assert "rover + rover2 -> export/model.lora.gguf" in recipe.describe(config / "recipe_rover_mean56.yaml")
     assert (config.parent / start.stages[0]["set"]["init_adapter"]).is_file()
     compositional = recipe.load_recipe(config / "recipe_compositional.yaml")  # what the moves stages continue
-    for start in (Path(shipped.stages[0]["set"]["init_adapter"]), Path(mean1819.stages[0]["set"]["init_adapter"]),
+    for start in (Path(shipped.stages[0]["set"]["init_adapter"]), Path(mean2223.stages[0]["set"]["init_adapter"]),
+                  Path(mean1819.stages[0]["set"]["init_adapter"]),
                   Path(mean45.stages[0]["set"]["init_adapter"]),
                   Path(mean23.stages[0]["set"]["init_adapter"]),
                   Path(compositional.stages[0]["set"]["init_adapter"])):

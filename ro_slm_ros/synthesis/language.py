@@ -664,7 +664,11 @@ class Composer(Realiser):
 
     ``terse_share``: the share of instructions spoken in the terse register, a direction word and a
     bare number per step ("up 5, north 3, yaw right 40, forward 2"), each step in it with
-    ``TERSE_STEP`` probability; at 0 no draw is made for it, so the texts are those drawn before it."""
+    ``TERSE_STEP`` probability; at 0 no draw is made for it, so the texts are those drawn before it.
+
+    Revision 5 says a repeated group of several steps only with its count after it ("...; do those
+    four steps twice"): a count before it ("twice over: A, B and then C, then D") leaves open where
+    the group ends when more steps follow, joined the same way."""
 
     TERSE_STEP = 0.8
 
@@ -1033,13 +1037,21 @@ class Composer(Realiser):
         ids = "+".join(tid for _, tid in inner)
         n = repeat.times
         if repeat.scoped and len(inner) > 1:
-            group = "the pair" if len(inner) == 2 else "those three steps"
+            group = "the pair" if len(inner) == 2 else "those three steps" if len(inner) == 3 else \
+                f"those {self.number(len(inner))} steps"
             t = self.times_word(n)
             if repeat.wording == "again":
                 more = n - 1
                 options = [f"{body}; then do {group} again", f"{body}; then repeat {group} once"] if more == 1 else \
                     [f"{body}; then repeat {group} {self.number(more)} more times",
                      f"{body}; then do {group} again, {self.times_word(more)} more"]
+            elif self.revision >= 5:  # only the count after the group: a count before it leaves open where
+                # the group ends when more steps follow it, joined the same way
+                options = [f"{body}; fly {group} {t} in all", f"{body}; do {group} {t}",
+                           f"{body}; {self.number(n)} rounds of {group}", f"{body}; {group}, {t} in total"]
+                if len(inner) == 2 and all(isinstance(s, STRAIGHT_MOVES) for s in repeat.body):
+                    options.append(f"{body}; do this pair of moves {t} in total")
+                options += self._repeat_pictures(repeat, closed=True)
             else:
                 options = [f"repeat {t}: {body}", f"do the following {t}: {body}", f"{t} in a row: {body}",
                            f"{body}; fly {group} {t} in all", f"{t} over: {body}"]
@@ -1073,9 +1085,10 @@ class Composer(Realiser):
         text, tid = self._t(list(enumerate(options)))
         return text, f"rep.{repeat.wording}.{tid}({ids})"
 
-    def _repeat_pictures(self, repeat: Repeat) -> list[str]:
+    def _repeat_pictures(self, repeat: Repeat, closed: bool = False) -> list[str]:
         """Repeats said by the figure they make (revision 3): "go forward in three 5 m steps", "make four
-        90 degree left turns, climbing 2 m after each one", "a staircase of four steps, each ... and then ..."."""
+        90 degree left turns, climbing 2 m after each one", "a staircase of four steps, each ... and then ..."
+        (not where ``closed``: a step after it could be read as the staircase's)."""
         body, n = repeat.body, repeat.times
         count = NUMBER_WORDS[n]  # in words: "4 45 degree turns" would run two numbers together
         if len(body) == 1 and isinstance(body[0], Move) and body[0].angle is None and body[0].frame == "body" \
@@ -1090,7 +1103,7 @@ class Composer(Realiser):
             if gerund and "," not in gerund:
                 side = "right" if body[0].by > 0 else "left"
                 return [f"make {count} {abs(body[0].by):g} degree {side} turns, {gerund} after each one"]
-        if len(body) == 2 and all(isinstance(s, Move) and s.angle is None for s in body) \
+        if not closed and len(body) == 2 and all(isinstance(s, Move) and s.angle is None for s in body) \
                 and [s.direction in ("up", "down") for s in body] == [False, True]:
             first, second = (self.clause_of(s, None)[0] for s in body)
             if "," not in first + second:

@@ -91,7 +91,7 @@ class Course:
 class Repeat:
     steps: tuple
     times: int
-    again: bool = False  # worded as "... then do it again" (times 2)
+    again: bool = False  # worded as "... then do it again" (times 2), or "... and repeat that twice more"
 
 
 @dataclass(frozen=True)
@@ -427,6 +427,9 @@ class RoverSamplerConfig:
     world_retrace: bool = False
     weaves: float = 0.0
     corner_looks: float = 0.0
+    # the share of repeated groups (one step or two) said as done once and then again a number of
+    # times ("..., and repeat that twice more"; wording revision 4)
+    again_counts: float = 0.0
 
 
 def _weighted(rng: random.Random, table: dict):
@@ -478,6 +481,8 @@ class RoverSampler:
             inner = tuple(self.step(rng.choice(self.config.repeat_kinds)) for _ in range(rng.choice((1, 1, 2))))
             if len(inner) == 2 and all(isinstance(s, Turn) for s in inner):
                 inner = (self.step("body"), inner[0])
+            if self.config.again_counts:
+                return Repeat(inner, rng.choice((2, 2, 3, 3, 4)), rng.random() < self.config.again_counts)
             again = len(inner) == 1 and rng.random() < 0.3
             return Repeat(inner, 2 if again else rng.choice((2, 2, 3, 3, 4)), again)
         if kind == "detour":
@@ -756,7 +761,8 @@ class RoverWording:
         sentences ("North 1. East 3."), counts ("three rounds of: ...", "..., twice over"), short
         heading rules ("heading held", "nose leading"), fractions
         of a turn, "together" for two axes, and "your opening move / closing move" orders; revision 3
-        also calls a square course on its corner a diamond."""
+        also calls a square course on its corner a diamond; revision 4 says a group of two steps with
+        its count after it ("...; do both twice") and "..., then the same again"."""
         self.rng = rng
         self.revision = revision
 
@@ -1077,10 +1083,17 @@ class RoverWording:
         inner = [self.clause(s) for s in repeat.steps]
         text = " and ".join(t for t, _ in inner) if len(inner) > 1 else inner[0][0]
         forms = "&".join(f for _, f in inner)
+        if repeat.again and repeat.times > 2:  # drawn only with again_counts, under revision 4
+            more = repeat.times - 1
+            count = {2: "twice more", 3: "three more times"}[more]
+            return rng.choice(((f"{text}, and repeat that {count}", f"ag4[{forms}]"),
+                               (f"{text}, then {NUMBER_WORDS[more]} more times", f"ag5[{forms}]"),
+                               (f"{text}, then do it again, {count}", f"ag6[{forms}]")))
         if repeat.again:
             return rng.choice(((f"{text}, then do it again", f"ag1[{forms}]"),
                                (f"{text}, and once more", f"ag2[{forms}]"),
-                               (f"{text} and repeat that once", f"ag3[{forms}]")))
+                               (f"{text} and repeat that once", f"ag3[{forms}]"))
+                              + (((f"{text}, then the same again", f"ag7[{forms}]"),) if self.revision >= 4 else ()))
         times = {2: "twice", 3: "three times", 4: "four times"}[repeat.times]
         digits = f"{repeat.times} times"
         if isinstance(repeat.steps[0], (Shape, Course)):
@@ -1090,10 +1103,14 @@ class RoverWording:
         rounds = {2: "two", 3: "three", 4: "four"}[repeat.times]
         # not "...; do that three times" or "..., and repeat that twice more": after "A, then B"
         # they would read as repeating A too
+        # a group of two has a sentence of its own (sequence), where a count after it is clear
+        grouped = ((f"{text}; do that {times}", f"rp7[{forms}]"), (f"{text}; do both {times}", f"rp8[{forms}]")) \
+            if self.revision >= 4 and len(inner) == 2 else ()
         return self._pick(((f"{text}, {times}", f"rp1[{forms}]"), (f"{text} {digits}", f"rp2[{forms}]"),
                            (f"repeat {repeat.times} times: {text}", f"rp3[{forms}]"),
                            (f"do this {times}: {text}", f"rp4[{forms}]")),
-                          ((f"{rounds} rounds of: {text}", f"rp5[{forms}]"), (f"{text}, {times} over", f"rp6[{forms}]")))
+                          ((f"{rounds} rounds of: {text}", f"rp5[{forms}]"), (f"{text}, {times} over", f"rp6[{forms}]"))
+                          + grouped)
 
     def _one_verb(self, legs: list[tuple[float, str]]) -> str:
         """"go 2 m north, 2 m east and then 1 m south": compass legs under one verb."""
@@ -1143,7 +1160,8 @@ class RoverWording:
             orders.append("bare-sentences")
         if self.revision >= 2 and len(texts) >= 3:
             orders.append("opening-closing")
-        if any(isinstance(s, Repeat) and len(s.steps) > 1 or isinstance(s, (Scaled, Inspect)) for s in steps):
+        if any(isinstance(s, Repeat) and (len(s.steps) > 1 or s.again and s.times > 2) or isinstance(s, (Scaled, Inspect))
+               for s in steps):
             orders = ["sentences", "steps"]  # a repeated group ends where its sentence ends
         order = rng.choice(orders)
         if order == "then":

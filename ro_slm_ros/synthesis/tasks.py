@@ -218,7 +218,7 @@ class Shape:
 
 @dataclass(frozen=True)
 class Repeat:
-    """``body`` (one to three steps) flown ``times`` times; ``wording`` "times", "twice" or "again".
+    """``body`` (one to four steps) flown ``times`` times; ``wording`` "times", "twice" or "again".
     ``scoped``: a group of several steps is worded only in forms whose scope is clear ("do this
     twice: ...", "...; repeat the pair twice"), never as "A and then B twice"."""
     body: tuple
@@ -448,8 +448,9 @@ class SamplerConfig:
     polygon_sides: tuple[int, ...] = (5, 6, 8)
     repeat_times: tuple[int, ...] = (2, 3, 4)
     # the repeated group's parts, by weight: "move", "turn-move", "move-turn", "move-move",
-    # "move-move-move"; empty draws the groups drawn before these were configurable (mostly one move
-    # or a turn then a move)
+    # "move-move-move", up to four parts, where "heading" is a compass heading ("face east, go forward
+    # 6 m, face north, go forward 6 m"); empty draws the groups drawn before these were configurable
+    # (mostly one move or a turn then a move)
     repeat_bodies: dict[str, float] = field(default_factory=dict)
     # share of a compositional task's single moves (body, world, vertical) whose distance is drawn
     # from WIDE_DISTANCES_M, halves and distances beyond 12 m, rather than from distance_m; at 0 no
@@ -767,9 +768,13 @@ class TaskSampler:
         rng = self.rng
         if self.config.repeat_bodies:
             parts = self._weighted(self.config.repeat_bodies).split("-")
-            body = [self._composition_step("turn" if part == "turn" else rng.choice(
-                ("body", "world", "vertical", "diagonal-2-axis") if index == 0 else ("body", "world", "vertical")), [])
-                for index, part in enumerate(parts)]
+            body: list[Step] = []
+            for index, part in enumerate(parts):
+                if part == "heading":
+                    body.append(self._body_heading(body))
+                    continue
+                body.append(self._composition_step("turn" if part == "turn" else rng.choice(
+                    ("body", "world", "vertical", "diagonal-2-axis") if index == 0 else ("body", "world", "vertical")), []))
         else:
             body = [self._composition_step(rng.choice(("body", "world", "vertical", "diagonal-2-axis")), [])]
             if rng.random() < 0.35:
@@ -779,6 +784,11 @@ class TaskSampler:
         times = rng.choice(self.config.repeat_times)
         wording = rng.choice(("times", "twice", "again")) if times == 2 else rng.choice(("times", "times", "again"))
         return Repeat(tuple(body), times, wording, scoped=bool(self.config.repeat_bodies))
+
+    def _body_heading(self, body: list[Step]) -> Turn:
+        """A compass heading for a repeated group, other than the group's heading before it."""
+        before = [s.to for s in body if isinstance(s, Turn) and s.to is not None]
+        return Turn(to=self.rng.choice([h for h in (0.0, 90.0, 180.0, 270.0) if not before or h != before[-1]]))
 
     def _retrace(self, steps: list[Step]) -> Retrace | None:
         """The newest run of plain moves (turns may sit among them) flown back, newest first."""
