@@ -392,6 +392,7 @@ def test_the_recipes_resolve():
     shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
     assert shipped.prompt_style == "moves" and "moves24 + moves25 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_moves.yaml")  # the mean of its last two stages
+    assert "moves26 + moves27 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves2627.yaml")  # not shipped
     mean2223 = recipe.load_recipe(config / "recipe_moves_mean2223.yaml")  # what made its start adapter
     assert "moves22 + moves23 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean2223.yaml")
     mean1819 = recipe.load_recipe(config / "recipe_moves_mean1819.yaml")  # and that one's
