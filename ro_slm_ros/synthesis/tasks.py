@@ -770,11 +770,9 @@ class TaskSampler:
             parts = self._weighted(self.config.repeat_bodies).split("-")
             body: list[Step] = []
             for index, part in enumerate(parts):
-                if part == "heading":
-                    body.append(self._body_heading(body))
-                    continue
-                body.append(self._composition_step("turn" if part == "turn" else rng.choice(
-                    ("body", "world", "vertical", "diagonal-2-axis") if index == 0 else ("body", "world", "vertical")), []))
+                body.append(self._body_heading(body) if part == "heading" else self._composition_step(
+                    "turn" if part == "turn" else rng.choice(("body", "world", "vertical", "diagonal-2-axis")
+                                                             if index == 0 else ("body", "world", "vertical")), []))
         else:
             body = [self._composition_step(rng.choice(("body", "world", "vertical", "diagonal-2-axis")), [])]
             if rng.random() < 0.35:
