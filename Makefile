@@ -14,9 +14,9 @@ demo: setup
 test: setup
 	$(VENV)/bin/python -m pytest -q test
 
-# The shipped drone adapter from this commit's code: synthesis and two SFT stages of the moves
-# program style continuing the previous shipped adapter in config/start_adapter/, then the export
-# of their exact mean (docs/recipe.md). Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
+# The shipped drone adapter from this commit's code: synthesis and five SFT stages of the moves
+# program style continuing an earlier shipped adapter in config/start_adapter/, then the export
+# of the last three's exact mean (docs/recipe.md). Resumable: run it again after an interruption. RECIPE_OUT=... to build elsewhere.
 RECIPE_OUT ?= runs/moves
 model: setup
 	$(VENV)/bin/roslm recipe config/recipe_moves.yaml --out $(RECIPE_OUT)

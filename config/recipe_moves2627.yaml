@@ -1,10 +1,10 @@
 # roslm recipe config/recipe_moves2627.yaml --out runs/moves   (not shipped: docs/results.md)
 #
-# config/recipe_moves.yaml with two more stages of config/synth_moves11.yaml (seeds 39, 40), the
-# first continuing moves25; the export is the exact mean of the two new stages, re-factored to rank
-# 32. With --out runs/moves it reuses make model's finished stages. It scored level with the shipped
-# mean on the dev suite with self-correction (206) and below it on ../shared/devset (142 against
-# 147), and was not shipped.
+# The first four of config/recipe_moves.yaml's stages, exported as the exact mean of moves26 and
+# moves27 only, re-factored to rank 32. With --out runs/moves it reuses make model's finished
+# stages. It scored level with the moves24/moves25 mean on the dev suite with self-correction (206)
+# and below it on ../shared/devset (142 against 147), and below the shipped mean of moves26 to
+# moves28 on both.
 base: ""                  # the shipped GGUF base (models/default.yaml)
 prompt_style: moves
 stages:

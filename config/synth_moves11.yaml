@@ -1,4 +1,4 @@
-# roslm synth settings for the twenty-fourth to twenty-seventh moves stages (config/recipe_moves.yaml, config/recipe_moves2627.yaml):
+# roslm synth settings for the twenty-fourth to twenty-eighth moves stages (config/recipe_moves.yaml, recipe_moves_mean2425.yaml, recipe_moves2627.yaml):
 # config/synth_moves10.yaml's mix with more repetition, and repeated groups of up to four steps,
 # compass headings among them ("face east, go forward 6 m, face north and then go forward 6 m; do
 # those four steps twice"; sampler.repeat_bodies), under wording revision 5 (language.Composer: a

@@ -308,3 +308,51 @@ def test_rover_wording_revision_four_says_again_counts_and_group_counts_after_th
     synthesize(SynthConfig.load(ROOT / "config/synth_rover5.yaml", {"plans": 300}), tmp_path / "r5", seed=6)
     older = " ".join(json.loads(line)["meta"]["form"] for line in (tmp_path / "r5" / "train.jsonl").read_text().splitlines())
     assert not any(form in older for form in ("ag4[", "ag5[", "ag6[", "ag7[", "rp7[", "rp8["))
+
+
+def test_rover_terse_register_appears_only_where_the_config_sets_it_and_every_pair_verifies(tmp_path):
+    """config/synth_rover7.yaml: about 0.3 of the instructions in the terse register (short
+    sentences; shapes named first, with their turns, sizes and heading rules as short phrases);
+    every pair verifies, and config/synth_rover5.yaml (terse_share 0) draws none of them."""
+    config = SynthConfig.load(ROOT / "config/synth_rover7.yaml", {"plans": 400})
+    stats = synthesize(config, tmp_path / "r7", seed=7)
+    assert stats["verification"]["failed"] == 0
+    rows = [json.loads(line) for line in (tmp_path / "r7" / "train.jsonl").read_text().splitlines()]
+    for row in rows:
+        assert rehearse(row["messages"][2]["content"], profile=ROVER).error is None, row["messages"][2]["content"]
+    terse = [row for row in rows if row["meta"]["form"].split("/")[1].startswith("terse-")]
+    assert 0.2 < len(terse) / len(rows) < 0.4
+    forms = " ".join(row["meta"]["form"] for row in terse)
+    for form in ("terse-sentences/", "terse-commas/", "yp", "ycs", "yrp", "ya2", "yw", "yt", "yz"):
+        assert form in forms, form
+    synthesize(SynthConfig.load(ROOT / "config/synth_rover5.yaml", {"plans": 300}), tmp_path / "r5", seed=7)
+    older = " ".join(json.loads(line)["meta"]["form"] for line in (tmp_path / "r5" / "train.jsonl").read_text().splitlines())
+    assert "terse-" not in older
+
+
+def test_rover_terse_wordings_say_what_the_plan_does():
+    """Terse shapes say their sense of turning (and, where they give it, the corner's angle);
+    a repeat said "again" has a sentence of its own with the right count; a slide is never a bare
+    "left 2", which would read as the turn "left 90"; at terse_share 0 no draw is made."""
+    wording = rover.RoverWording(random.Random(0), revision=3, terse_share=1.0)
+    clockwise = re.compile(r"(?<!counter-)(?<!anti)clockwise|right")
+    for _ in range(40):
+        for sense in (1, -1):
+            text, form, _ = wording.sequence((Shape("triangle", (2.0, 2.0, 2.0), sense),))
+            if form.startswith("terse-"):
+                assert bool(clockwise.search(text)) == (sense < 0), text
+                assert "degree" not in text or "120" in text, text
+        text, form, _ = wording.sequence((Turn(by=90), Repeat((Drive("body", 0.0, 1.0),), 3, again=True)))
+        assert form.startswith("terse-sentences/"), text
+        repeat = re.split(r"(?<=\.) ", text, maxsplit=1)[1]
+        assert re.search(r"(Twice|Two) more|and repeat that twice more|then two more times|do it again, twice more",
+                         repeat), text
+        text, _ = wording._terse_clause(Drive("body", 0.0, -2.0))
+        assert re.match(r"(strafe|slide) right (2|two)", text), text
+        text, _ = wording._terse_repeat(Repeat((Shape("square", (2.0,) * 4, 1), Drive("body", 1.0, 0.0)), 2))
+        assert text.startswith("Twice: "), text
+    plain = rover.RoverWording(random.Random(4), revision=3)
+    zero = rover.RoverWording(random.Random(4), revision=3, terse_share=0.0)
+    steps = (Drive("body", 2.0, 0.0), Shape("square", (2.0,) * 4, 1), Return())
+    spec = RoverSpec("rover-sequence", "Low", steps)
+    assert [plain.scenario(spec) for _ in range(5)] == [zero.scenario(spec) for _ in range(5)]

@@ -390,9 +390,12 @@ def test_the_recipes_resolve():
     text = recipe.describe(config / "recipe.yaml")
     assert "export:" in text and text.count(": sft on ") >= 2
     shipped = recipe.load_recipe(config / "recipe_moves.yaml")  # make model
-    assert shipped.prompt_style == "moves" and "moves24 + moves25 -> export/model.lora.gguf" in recipe.describe(
-        config / "recipe_moves.yaml")  # the mean of its last two stages
+    assert shipped.prompt_style == "moves" and "moves26 + moves27 + moves28 -> export/model.lora.gguf" in recipe.describe(
+        config / "recipe_moves.yaml")  # the mean of its last three stages
     assert "moves26 + moves27 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves2627.yaml")  # not shipped
+    before = recipe.load_recipe(config / "recipe_moves_mean2425.yaml")  # shipped before, its first two stages
+    assert before.stages == shipped.stages[:2] and "moves24 + moves25 -> export/model.lora.gguf" in recipe.describe(
+        config / "recipe_moves_mean2425.yaml")
     mean2223 = recipe.load_recipe(config / "recipe_moves_mean2223.yaml")  # what made its start adapter
     assert "moves22 + moves23 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves_mean2223.yaml")
     mean1819 = recipe.load_recipe(config / "recipe_moves_mean1819.yaml")  # and that one's
@@ -408,6 +411,9 @@ def test_the_recipes_resolve():
     continued = recipe.load_recipe(config / "recipe_rover1920.yaml")  # the shipped rover adapter continued (not shipped)
     assert "rover19 + rover20 -> export/model.lora.gguf" in recipe.describe(config / "recipe_rover1920.yaml")
     assert (config.parent / continued.stages[0]["set"]["init_adapter"]).is_file()
+    terse = recipe.load_recipe(config / "recipe_rover2122.yaml")  # the shipped rover adapter on the terse register
+    assert "rover21 + rover22 -> export/model.lora.gguf" in recipe.describe(config / "recipe_rover2122.yaml")
+    assert terse.stages[0]["set"]["init_adapter"] == continued.stages[0]["set"]["init_adapter"]
     mean1516 = recipe.load_recipe(config / "recipe_rover_mean1516.yaml")  # what made the rover recipe's start adapter
     assert "rover15 + rover16 -> export/model.lora.gguf" in recipe.describe(config / "recipe_rover_mean1516.yaml")
     assert (config.parent / mean1516.stages[0]["set"]["init_adapter"]).is_file()

@@ -691,6 +691,9 @@ TWO_AXIS_BODY = (("drive {f} {fd} and {s} to the {sd} at the same time", "t1"),
                  ("move diagonally, {f} {fd} and {s} {sd}", "t2"),
                  ("go {f} {fd} and {s} {sd} in one straight line", "t3"),
                  ("slide {s} {sd} while driving {f} {fd}", "t4"))
+# no bare "left 2": in this register it reads as close to the turn "left 90"
+TERSE_BODY_WORDS = {"forward": ("forward", "ahead", "fwd"), "back": ("back", "reverse"),
+                    "left": ("strafe left", "slide left"), "right": ("strafe right", "slide right")}
 WORLD_VERBS = (("drive {d} {c}", "w1"), ("head {d} {c}", "w2"), ("go {d} to the {c}", "w3"), ("move {d} {c}", "w4"),
                ("travel {d} {c}ward", "w5"), ("drive {c} for {d}", "w6"), ("go {c} {d}", "w7"))
 TWO_AXIS_WORLD = (("go {a} {ca} and {b} {cb} at the same time", "u1"),
@@ -755,16 +758,25 @@ class RoverWording:
     """Operator wordings of a rover spec, from independent parts; each call returns
     (text, form id, tags), the form id naming the wrapper, the ordering form and each clause's template."""
 
-    def __init__(self, rng: random.Random, revision: int = 1):
+    TERSE_STEP = 0.8
+
+    def __init__(self, rng: random.Random, revision: int = 1, terse_share: float = 0.0):
         """``revision`` 2 adds operator forms (revision 1 keeps the earlier datasets' texts): compass
         legs under one verb ("go 2 m north, 2 m east, then 1 m south") or as bare
         sentences ("North 1. East 3."), counts ("three rounds of: ...", "..., twice over"), short
         heading rules ("heading held", "nose leading"), fractions
         of a turn, "together" for two axes, and "your opening move / closing move" orders; revision 3
         also calls a square course on its corner a diamond; revision 4 says a group of two steps with
-        its count after it ("...; do both twice") and "..., then the same again"."""
+        its count after it ("...; do both twice") and "..., then the same again".
+
+        ``terse_share``: the share of instructions spoken in the terse register, each a run of short
+        sentences ("Forward 2. Pivot left 90. Pentagon, 2 m sides, left turns. Home."), each step in
+        it said tersely with ``TERSE_STEP`` probability where it has a terse form; at 0 no draw is
+        made for it, so the texts are those drawn before it."""
         self.rng = rng
         self.revision = revision
+        self.terse_share = terse_share
+        self._terse = False
 
     def _pick(self, base: tuple, added: tuple) -> tuple:
         """A choice among ``base``, and from revision 2 among ``added`` too."""
@@ -794,6 +806,8 @@ class RoverWording:
 
     def clause(self, step: Step) -> tuple[str, str]:
         rng = self.rng
+        if self._terse and rng.random() < self.TERSE_STEP and (terse := self._terse_clause(step)):
+            return terse
         if isinstance(step, Drive):
             if step.frame == "body":
                 if step.a and step.b:
@@ -838,7 +852,7 @@ class RoverWording:
                 return rng.choice(((f"one eighth turn {side}", "te1"), (f"an eighth of a turn to the {side}", "te2"))
                                   if abs(step.by) == 45 else ((f"about-face to the {side}", "te3"),
                                                               (f"half turn to the {side}", "te4")))
-            if rng.random() < 0.12:
+            if rng.random() < 0.12 and not self._terse:  # beside terse slides, "left 90" says too little
                 return f"{'left' if step.by > 0 else 'right'} {_num(abs(step.by))}", "xt"
             text, form = rng.choice(TURN_LEFT if step.by > 0 else TURN_RIGHT)
             return text.format(a=self.angle(step.by)), form
@@ -873,6 +887,117 @@ class RoverWording:
         if isinstance(step, Repeat):
             return self.repeat(step)
         raise TypeError(step)
+
+    def _terse_clause(self, step: Step) -> tuple[str, str] | None:
+        """A step in the terse register ("north 2", "pivot left 90", "3 m square, clockwise from
+        north, nose leading"), or None for a step that has no terse form."""
+        rng = self.rng
+        if isinstance(step, Drive) and not (step.a and step.b) and not step.compass:
+            if step.frame == "body":
+                direction = ("forward" if step.a > 0 else "back") if step.a else ("left" if step.b > 0 else "right")
+                word = rng.choice(TERSE_BODY_WORDS[direction])
+                return f"{word} {self.number(abs(step.a or step.b), terse=True)}", "yb" + direction[0]
+            distance, compass = _leg_words(step)
+            return rng.choice(((f"{compass} {self.number(distance, terse=True)}", "yw1"),
+                               (f"{self.number(distance)} {compass}", "yw2")))
+        if isinstance(step, Turn) and step.to is None:
+            side, n = "left" if step.by > 0 else "right", _num(abs(step.by))
+            return rng.choice(((f"turn {side} {n}", "yt1"), (f"pivot {side} {n}", "yt2"), (f"spin {side} {n}", "yt3"),
+                               (f"{side} {n} degrees", "yt4")))
+        if isinstance(step, Turn):
+            return rng.choice(((f"face {step.to}", "yh1"), (f"point {step.to}", "yh2"), (f"turn to face {step.to}", "yh3")))
+        if isinstance(step, Shape) and not step.look:
+            return self._terse_shape(step)
+        if isinstance(step, Course) and step.name not in ("sweep", "spiral", "zigzag", "figure-8"):
+            return self._terse_course(step)
+        if isinstance(step, Return) and step.position:
+            text, form = rng.choice((("home", "yz1"), ("back to the start", "yz2"), ("straight home", "yz3"),
+                                     ("return to start", "yz4")))
+            if step.heading:
+                return text + rng.choice((", original heading", ", facing the way you started",
+                                          " and face the start heading")), form + "h"
+            return text, form
+        if isinstance(step, Repeat):
+            return self._terse_repeat(step)
+        return None
+
+    def _terse_shape(self, shape: Shape) -> tuple[str, str]:
+        rng = self.rng
+        if shape.kind == "zigzag":
+            first, other = ("left", "right") if shape.sense > 0 else ("right", "left")
+            f, s = (self.number(v, terse=True) for v in shape.sides)
+            return rng.choice(((f"zig-zag, {shape.legs} legs, each {f} ahead and {s} sideways, {first} first", "yzz1"),
+                               (f"{NUMBER_WORDS[shape.legs]}-leg zig-zag, each leg {f} forward and {s} sideways at once, "
+                                f"{first} first, then {other}, alternating", "yzz2")))
+        if shape.kind == "rectangle":
+            a, b = (self.number(v, terse=True) for v in shape.sides[:2])
+            name, form = rng.choice(((f"{a} by {b} rectangle", "ysr1"), (f"rectangle, {a} by {b}", "ysr2"),
+                                     (f"rectangle {a} x {b}", "ysr3")))
+        else:
+            kind = "equilateral triangle" if shape.kind == "triangle" and rng.random() < 0.4 else shape.kind
+            side, size = self.number(shape.sides[0]), f"{_num(shape.sides[0])} m"  # "2 m sides", not "2 metres sides"
+            name, form = rng.choice(((f"{kind}, {size} sides", "yp1"), (f"{kind}, {side} a side", "yp2"),
+                                     (f"{side} {kind}", "yp3"), (f"{kind} of {side}", "yp4"),
+                                     (f"{kind}, {size} edges", "yp5")))
+        sense = rng.choice(("counter-clockwise", "anticlockwise")) if shape.sense > 0 else "clockwise"
+        if shape.slide:
+            hold = rng.choice(("heading held", "no rotation", "holding heading", "no turning"))
+            return rng.choice(((f"{name}, {sense}, {hold}, first leg ahead", f"{form}-ys1"),
+                               (f"{name}, {hold}, first leg forward, then {sense}", f"{form}-ys2")))
+        way, corner = "left" if shape.sense > 0 else "right", _num(360 / len(shape.sides))
+        turns, turn_form = rng.choice(((f"{way} turns", "a"), (f"turning {way}", "b"), (sense, "c"),
+                                       (f"{way} turns of {corner} degrees", "d"), (f"{corner}-degree {way} turns", "e"),
+                                       (f"turning {way} {corner} at each corner", "f")))
+        rule = rng.choice(("", "", ", nose leading", ", facing along each side", ", nose first"))
+        return f"{name}, {turns}{rule}", f"{form}-yt{turn_form}"
+
+    def _terse_course(self, course: Course) -> tuple[str, str]:
+        rng = self.rng
+        headings = [h for h, _ in course.legs]
+        lengths = [length for _, length in course.legs]
+        side, size = self.number(lengths[0]), f"{_num(lengths[0])} m"
+        if course.name == "rectangle":
+            a, b = (self.number(v, terse=True) for v in lengths[:2])
+            names = ((f"{a} by {b} rectangle", "ycs1"), (f"rectangle {a} by {b}", "ycs2"))
+        else:
+            names = ((f"{course.name}, {size} sides", "ycs3"), (f"{side} {course.name}", "ycs4"),
+                     (f"{course.name} of {side}", "ycs5"))
+            if self.revision >= 3 and course.name == "square" and headings[0] % 90:
+                names += ((f"diamond, {size} sides", "ycs6"),)
+        name, form = rng.choice(names)
+        # a rectangle's legs listed, so that "3 by 1" cannot be read as width by height
+        if all(h % 45 == 0 for h in headings) and (course.name == "rectangle" or rng.random() < 0.4):
+            directions = ", ".join(f"{_compass_name(h)} {self.number(length, terse=True)}" for h, length in course.legs)
+            direction_form = "l"
+        else:
+            sense = rng.choice(("counter-clockwise", "anticlockwise")) if course.sense > 0 else "clockwise"
+            first = _compass_name(headings[0])
+            directions, direction_form = rng.choice(((f"{sense} from {first}", "f"), (f"{sense}, starting {first}", "s"),
+                                                     (f"{sense}, first leg {first}", "g")))
+        rule, rule_form = self._pick(COURSE_RULE_WORDS[course.rule][:2], COURSE_RULE_WORDS_ADDED.get(course.rule, ()))
+        text, order = rng.choice(((f"{name}, {directions}, {rule}", "a"), (f"{name}, {rule}, {directions}", "b")))
+        return text, f"{form}{direction_form}{rule_form}{order}"
+
+    def _terse_repeat(self, repeat: Repeat) -> tuple[str, str]:
+        """A repeat said tersely; the terse sequence gives it a sentence of its own, which ends the group."""
+        rng = self.rng
+        inner = [self._terse_clause(s) or self.clause(s) for s in repeat.steps]
+        plain = not any("," in t or ":" in t for t, _ in inner)
+        text = (", " if plain else "; then ").join(t for t, _ in inner)
+        forms = "&".join(f for _, f in inner)
+        times = {2: "twice", 3: "three times", 4: "four times"}[repeat.times]
+        if repeat.again:
+            more = {1: ("Again", "Once more", "Same again"), 2: ("Twice more", "Two more times"),
+                    3: ("Three more times",)}[repeat.times - 1]
+            options = tuple((f"{text}. {word}", f"ya{repeat.times}{i}") for i, word in enumerate(more))
+        elif not plain:  # the count first: after a clause with commas of its own (every shape's) it could be
+            # read as the last part's
+            options = ((f"{capitalise(times)}: {text}", "yrp3"),)
+        else:
+            options = ((f"{text}, {times}", "yrp1"), (f"{text}, {repeat.times} times", "yrp2"),
+                       (f"{capitalise(times)}: {text}", "yrp3"))
+        text, form = rng.choice(options)
+        return text, f"{form}[{forms}]"
 
     def shape(self, shape: Shape) -> tuple[str, str]:
         rng = self.rng
@@ -1138,7 +1263,15 @@ class RoverWording:
 
     def sequence(self, steps: tuple[Step, ...]) -> tuple[str, str, list[str]]:
         rng = self.rng
+        self._terse = bool(self.terse_share) and rng.random() < self.terse_share
         clauses = [self.clause(s) for s in steps]
+        if self._terse:
+            texts = [t for t, _ in clauses]
+            forms = "+".join(f for _, f in clauses)
+            if len(texts) > 1 and not any(isinstance(s, (Repeat, Scaled, Inspect)) for s in steps) \
+                    and not any("," in t or ":" in t for t in texts) and rng.random() < 0.3:
+                return capitalise(", ".join(texts)) + ".", f"terse-commas/{forms}", []
+            return " ".join(capitalise(t) + "." for t in texts), f"terse-sentences/{forms}", []
         legs = [_leg_words(s) for s in steps]
         if self.revision >= 2 and len(steps) >= 2:
             clauses = self._merged_legs(legs, clauses)
@@ -1219,6 +1352,8 @@ class RoverWording:
     def scenario(self, spec: RoverSpec) -> tuple[str, str, list[str]]:
         text, form, tags = self.sequence(spec.steps)
         opener, closer = self.rng.choice(OPENERS), self.rng.choice(CLOSERS)
+        if self._terse and opener and not opener.endswith(". "):  # not "..., so ahead 2."
+            opener = self.rng.choice([o for o in OPENERS if o.endswith(". ")])
         if opener and not opener.endswith(". "):
             text = text[0].lower() + text[1:] if not text.startswith("After") else text
         return opener + text + closer, f"scenario/{form}", tags

@@ -224,7 +224,7 @@ def synthesize(config: SynthConfig, out: Path, seed: int, tokenizer=None, teache
     realiser = Realiser(rng, config.wording_revision)
     # the same random stream; used for compositional specs only
     composer = Composer(rng, config.terse_share, config.wording_revision)
-    rover_wording = rover.RoverWording(rng, config.wording_revision)
+    rover_wording = rover.RoverWording(rng, config.wording_revision, config.terse_share)
     held_out = held_out_instructions(config.profile)
     admission = Admission(Decontaminator({k: t for source in held_out.values() for k, t in source.items()},
                                          config.ngram, config.max_containment, config.max_jaccard),
