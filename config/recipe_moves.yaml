@@ -6,8 +6,8 @@
 # config/start_adapter/ro-slm-smollm2-135m-moves-mean2223.lora.gguf with its training summary)
 # continued on five stages of 1,200 fresh pairs each of config/synth_moves11.yaml (more repetition,
 # repeated groups of up to four steps with compass headings among them; seeds 37 to 41) under the
-# "moves" prompt. The export is the exact mean of the last three, re-factored to rank 32. About 8
-# to 20 minutes a stage on this 2-core CPU.
+# "moves" prompt. The export is the exact mean of the last three, re-factored to rank 32. About 11
+# to 21 minutes a stage on this 2-core CPU.
 base: ""                  # the shipped GGUF base (models/default.yaml)
 prompt_style: moves
 stages:

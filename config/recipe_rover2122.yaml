@@ -3,7 +3,7 @@
 # The shipped rover adapter (models/ro-slm-smollm2-135m-rover.lora.gguf, the mean of rover17 and
 # rover18; config/recipe_rover.yaml rebuilds it) continued on stages of 1,200 pairs each of
 # config/synth_rover7.yaml (the terse register; seeds 40 and 41); the export is the exact mean of
-# the two, re-factored to rank 32. About 10 to 12 minutes a stage on this 2-core CPU.
+# the two, re-factored to rank 32. About 16 minutes a stage on this 2-core CPU.
 base: ""                  # the shipped GGUF base (models/default.yaml)
 prompt_style: rover-compact
 profile: rover

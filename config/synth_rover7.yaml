@@ -1,7 +1,7 @@
 # roslm synth settings for the rover stages of config/recipe_rover2122.yaml: config/synth_rover5.yaml's
 # kinds and wording revision 3, with 0.3 of the instructions in the terse register (rover.RoverWording:
-# short sentences, "North 2. Pivot left 90. Pentagon, 2 m sides, left turns. Home.", shapes named
-# first and their turns, sizes and heading rules as short phrases). The rover dev suite's shape and
+# short sentences, "North 2. Pivot left 90. Pentagon, 2 m edges, 72-degree left turns, nose first.
+# Home.", shapes named first and their turns, sizes and heading rules as short phrases). The rover dev suite's shape and
 # square failures were mostly such short operator phrases, of which the earlier mixes had few
 # (found through its categories).
 # Decontaminated against the rover suites as well as the drone's held-out sets.
