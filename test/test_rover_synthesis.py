@@ -21,6 +21,17 @@ FORMS = {"body", "body-diagonal", "world", "world-diagonal", "turn", "heading", 
          "zigzag", "course-hold", "course-travel", "figure-8", "repetition", "return", "detour", "sequence", "order"}
 
 
+def verified_rows(config, out, seed):
+    """A synthesis run's train rows, after checking that no pair failed verification and that every
+    row's program rehearses on the shadow rover."""
+    stats = synthesize(config, out, seed=seed)
+    assert stats["verification"]["failed"] == 0
+    rows = [json.loads(line) for line in (out / "train.jsonl").read_text().splitlines()]
+    for row in rows:
+        assert rehearse(row["messages"][2]["content"], profile=ROVER).error is None, row["messages"][2]["content"]
+    return rows
+
+
 @pytest.fixture(scope="module")
 def rover_dataset(tmp_path_factory):
     out = tmp_path_factory.mktemp("rover_synth")
@@ -261,12 +272,7 @@ def test_rover_wording_revision_three_appears_only_where_the_config_sets_it_and_
     polygon, retraces of compass moves, a square course on its corner called a diamond; every pair
     verifies, and config/synth_rover4.yaml draws none of them."""
     config = SynthConfig.load(ROOT / "config/synth_rover5.yaml", {"plans": 400})
-    stats = synthesize(config, tmp_path / "r5", seed=5)
-    assert stats["verification"]["failed"] == 0
-    rows = [json.loads(line) for line in (tmp_path / "r5" / "train.jsonl").read_text().splitlines()]
-    for row in rows:
-        flight = rehearse(row["messages"][2]["content"], profile=ROVER)
-        assert flight.error is None, row["messages"][2]["content"]
+    rows = verified_rows(config, tmp_path / "r5", 5)
     forms = " ".join(row["meta"]["form"] for row in rows)
     said = " ".join(row["messages"][1]["content"].lower() for row in rows)
     for form in ("dw1", "dw2", "-lk1", "-lk2", "-lk3", "c13", "c14"):
@@ -288,11 +294,7 @@ def test_rover_wording_revision_four_says_again_counts_and_group_counts_after_th
     their count after them ("...; do both twice"); every pair verifies, and config/synth_rover5.yaml
     draws none of them."""
     config = SynthConfig.load(ROOT / "config/synth_rover6.yaml", {"plans": 500})
-    stats = synthesize(config, tmp_path / "r6", seed=6)
-    assert stats["verification"]["failed"] == 0
-    rows = [json.loads(line) for line in (tmp_path / "r6" / "train.jsonl").read_text().splitlines()]
-    for row in rows:
-        assert rehearse(row["messages"][2]["content"], profile=ROVER).error is None, row["messages"][2]["content"]
+    rows = verified_rows(config, tmp_path / "r6", 6)
     forms = " ".join(row["meta"]["form"] for row in rows)
     for form in ("ag4[", "ag5[", "ag6[", "ag7[", "rp7[", "rp8["):
         assert form in forms, form
@@ -315,11 +317,7 @@ def test_rover_terse_register_appears_only_where_the_config_sets_it_and_every_pa
     sentences; shapes named first, with their turns, sizes and heading rules as short phrases);
     every pair verifies, and config/synth_rover5.yaml (terse_share 0) draws none of them."""
     config = SynthConfig.load(ROOT / "config/synth_rover7.yaml", {"plans": 400})
-    stats = synthesize(config, tmp_path / "r7", seed=7)
-    assert stats["verification"]["failed"] == 0
-    rows = [json.loads(line) for line in (tmp_path / "r7" / "train.jsonl").read_text().splitlines()]
-    for row in rows:
-        assert rehearse(row["messages"][2]["content"], profile=ROVER).error is None, row["messages"][2]["content"]
+    rows = verified_rows(config, tmp_path / "r7", 7)
     terse = [row for row in rows if row["meta"]["form"].split("/")[1].startswith("terse-")]
     assert 0.2 < len(terse) / len(rows) < 0.4
     forms = " ".join(row["meta"]["form"] for row in terse)

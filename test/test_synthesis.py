@@ -27,6 +27,17 @@ def read(path):
     return [json.loads(line) for line in path.read_text().splitlines()]
 
 
+def verified_rows(config, out, seed):
+    """A synthesis run's stats and train rows, after checking that no pair failed verification and
+    that every row's program flies its plan."""
+    stats = synthesize(config, out, seed=seed)
+    assert stats["verification"]["failed"] == 0
+    rows = read(out / "train.jsonl")
+    for row in rows:
+        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+    return stats, rows
+
+
 def has_comment(code):
     return any(t.type == tokenize.COMMENT for t in tokenize.generate_tokens(io.StringIO(code).readline))
 
@@ -418,14 +429,10 @@ def test_turning_back_to_the_start_heading_facing_back_and_coming_straight_back(
 
 def test_the_third_moves_stage_draws_each_return_kind_and_every_sample_verifies(tmp_path):
     config = SynthConfig.load(ROOT / "config/synth_moves3.yaml", {"plans": 300})
-    stats = synthesize(config, tmp_path, seed=3)
-    assert stats["verification"]["failed"] == 0
+    stats, rows = verified_rows(config, tmp_path, 3)
     forms = stats["templates"]["forms"]
     assert all(forms.get(kind, 0) >= 3 for kind in ("retrace-one", "return-heading", "face-back")), forms
-    rows = read(tmp_path / "train.jsonl")
     assert any("aw.set_yaw(yaw0)" in row["messages"][2]["content"] for row in rows)
-    for row in rows:
-        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
 
 
 def test_the_fifth_moves_stage_draws_every_repeated_group_and_words_groups_with_their_scope(tmp_path):
@@ -488,14 +495,10 @@ def test_wide_distances_are_drawn_only_where_the_config_sets_them_and_every_samp
     assert distances(wide) & set(WIDE_DISTANCES_M) - set(range(2, 13)) == set(WIDE_DISTANCES_M) - set(range(2, 13))
     assert distances(SynthConfig.load(ROOT / "config/synth_moves6.yaml").sampler) <= set(range(2, 13))
     config = SynthConfig.load(ROOT / "config/synth_moves7.yaml", {"plans": 200})
-    stats = synthesize(config, tmp_path, seed=7)
-    assert stats["verification"]["failed"] == 0
-    rows = read(tmp_path / "train.jsonl")
+    _, rows = verified_rows(config, tmp_path, 7)
     said = " ".join(row["messages"][1]["content"].lower() for row in rows)
     assert "and a half" in said and re.search(r"\b(?:thirteen|fourteen|fifteen|sixteen|eighteen|twenty)\b", said)
     assert any("1.5" in row["messages"][2]["content"] for row in rows)
-    for row in rows:
-        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
 
 
 def test_heights_above_home_fly_to_that_height_and_the_checker_reads_them(tmp_path):
@@ -542,15 +545,12 @@ def test_bearing_diagonals_and_squares_said_by_their_sense_verify(tmp_path):
     program = compile_program((first, second), moves=True)
     assert "legs = [(0, -6), (-6, 0), (0, 6), (6, 0)]" in program and "reversed" not in program
     config = SynthConfig.load(ROOT / "config/synth_moves8.yaml", {"plans": 300})
-    stats = synthesize(config, tmp_path, seed=9)
-    assert stats["verification"]["failed"] == 0 and stats["templates"]["forms"].get("diagonal-bearing", 0) >= 5
-    rows = read(tmp_path / "train.jsonl")
+    stats, rows = verified_rows(config, tmp_path, 9)
+    assert stats["templates"]["forms"].get("diagonal-bearing", 0) >= 5
     said = [row["messages"][1]["content"] for row in rows if row["meta"]["family"] not in ("simple", "compositional")]
     assert any(re.search(r"(?:clockwise|anticlockwise) from (?:north|east|south|west)", text) for text in said)
     assert any("north-east" in row["messages"][1]["content"] and "math.radians(45)" in row["messages"][2]["content"]
                for row in rows)
-    for row in rows:
-        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
 
 
 def test_wording_revision_two_mends_the_faults_of_revision_one():
@@ -587,9 +587,7 @@ def test_wording_revision_three_forms_each_appear_and_every_pair_verifies(tmp_pa
     form appears in a small run, every pair verifies, and revision 2 draws none of them."""
     from ro_slm_ros.synthesis.language import Composer
     config = SynthConfig.load(ROOT / "config/synth_moves9.yaml", {"plans": 1500})
-    stats = synthesize(config, tmp_path, seed=5)
-    assert stats["verification"]["failed"] == 0
-    rows = read(tmp_path / "train.jsonl")
+    _, rows = verified_rows(config, tmp_path, 5)
     forms = " ".join(row["meta"].get("form", "") for row in rows)
     for form in ("cond0", "cond1", "verb0", "end-first", "correction", "before-both", "count.", "hold."):
         assert form in forms, form
@@ -603,8 +601,6 @@ def test_wording_revision_three_forms_each_appear_and_every_pair_verifies(tmp_pa
     computed = [row for row in rows if "* side)" in row["messages"][2]["content"]]
     assert computed and any("math.radians(45 + 90 * side)" in row["messages"][2]["content"] or
                             "math.radians(45 - 90 * side)" in row["messages"][2]["content"] for row in computed)
-    for row in rows:
-        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
     revision3 = Composer(random.Random(3), revision=3)
     for turn, side in ((Turn(to=315.0), r"left|counter|anti"), (Turn(to=60.0, as_heading_number=True), r"right|(?<![-r])clockwise")):
         sided = {revision3.c_turn(turn, yaw=0.0)[0] for _ in range(300)} - {revision3.c_turn(turn)[0] for _ in range(300)}
@@ -621,11 +617,7 @@ def test_wording_revision_four_forms_each_appear_and_every_pair_verifies(tmp_pat
     zig-zag's legs by their compass words; every pair verifies, a vertical shape climbs before it
     descends, and no two steps are said as one where a later step refers back by position."""
     config = SynthConfig.load(ROOT / "config/synth_moves10.yaml", {"plans": 1500})
-    stats = synthesize(config, tmp_path, seed=7)
-    assert stats["verification"]["failed"] == 0
-    rows = read(tmp_path / "train.jsonl")
-    for row in rows:
-        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+    _, rows = verified_rows(config, tmp_path, 7)
     plane = [row for row in rows if re.search(r"\b(?:square|rectangle)\.(?:body|vertical)\d", row["meta"].get("form", ""))]
     assert {frame for row in plane for frame in re.findall(r"\.(body|vertical)\d", row["meta"].get("form", ""))} == {"body", "vertical"}
     words = {"body": {(1, 0): "forward", (-1, 0): "back", (0, 1): "right", (0, -1): "left"},
@@ -660,11 +652,7 @@ def test_wording_revision_five_groups_of_up_to_four_steps_with_headings_say_thei
     several steps says its count only after it ("...; do those four steps twice"), and every pair
     verifies. Revision 4 still says some groups count first."""
     config = SynthConfig.load(ROOT / "config/synth_moves11.yaml", {"plans": 600})
-    stats = synthesize(config, tmp_path, seed=8)
-    assert stats["verification"]["failed"] == 0
-    rows = read(tmp_path / "train.jsonl")
-    for row in rows:
-        assert verify(program_text(row["messages"][2]["content"], "moves"), row["meta"]["plan"]).ok
+    _, rows = verified_rows(config, tmp_path, 8)
     sampler = TaskSampler(config.sampler, random.Random(8))
     shapes = set()
     for _ in range(600):

@@ -673,6 +673,7 @@ def _form_of(step: Step) -> str:
 
 # ---------------------------------------------------------------- wording
 UNITS = ("m", " m", " meters", " metres")
+TIMES = {2: "twice", 3: "three times", 4: "four times"}
 BODY_VERBS = {"forward": (("drive {d} forward", "f1"), ("go forward {d}", "f2"), ("move ahead {d}", "f3"),
                           ("roll {d} straight ahead", "f4"), ("advance {d}", "f5"), ("drive forward by {d}", "f6"),
                           ("head forward {d}", "f7"), ("creep forward {d}", "f8"), ("go {d} ahead", "f9")),
@@ -797,6 +798,10 @@ class RoverWording:
             return f"{NUMBER_WORDS[whole]} and a half {rng.choice(('metres', 'meters'))}"
         return f"{_num(value)}{rng.choice(UNITS)}"
 
+    def _rotation(self, sense: int) -> str:
+        """"clockwise", or one of its counter-clockwise words, for a shape's ``sense``."""
+        return self.rng.choice(("counter-clockwise", "anticlockwise")) if sense > 0 else "clockwise"
+
     def angle(self, value: float) -> str:
         rng = self.rng
         value = abs(value)
@@ -816,7 +821,7 @@ class RoverWording:
                     return text.format(f=self.number(abs(step.a)), fd="forward" if step.a > 0 else "back",
                                        s=self.number(abs(step.b)), sd="left" if step.b > 0 else "right") \
                         + rng.choice(BODY_FRAME), form
-                direction = ("forward" if step.a > 0 else "back") if step.a else ("left" if step.b > 0 else "right")
+                direction = _body_direction(step)
                 if rng.random() < 0.15:
                     word = rng.choice({"forward": ("ahead", "forward"), "back": ("back", "backwards"),
                                        "left": ("left", "slide left"), "right": ("right", "slide right")}[direction])
@@ -894,7 +899,7 @@ class RoverWording:
         rng = self.rng
         if isinstance(step, Drive) and not (step.a and step.b) and not step.compass:
             if step.frame == "body":
-                direction = ("forward" if step.a > 0 else "back") if step.a else ("left" if step.b > 0 else "right")
+                direction = _body_direction(step)
                 word = rng.choice(TERSE_BODY_WORDS[direction])
                 return f"{word} {self.number(abs(step.a or step.b), terse=True)}", "yb" + direction[0]
             distance, compass = _leg_words(step)
@@ -939,7 +944,7 @@ class RoverWording:
             name, form = rng.choice(((f"{kind}, {size} sides", "yp1"), (f"{kind}, {side} a side", "yp2"),
                                      (f"{side} {kind}", "yp3"), (f"{kind} of {side}", "yp4"),
                                      (f"{kind}, {size} edges", "yp5")))
-        sense = rng.choice(("counter-clockwise", "anticlockwise")) if shape.sense > 0 else "clockwise"
+        sense = self._rotation(shape.sense)
         if shape.slide:
             hold = rng.choice(("heading held", "no rotation", "holding heading", "no turning"))
             return rng.choice(((f"{name}, {sense}, {hold}, first leg ahead", f"{form}-ys1"),
@@ -970,7 +975,7 @@ class RoverWording:
             directions = ", ".join(f"{_compass_name(h)} {self.number(length, terse=True)}" for h, length in course.legs)
             direction_form = "l"
         else:
-            sense = rng.choice(("counter-clockwise", "anticlockwise")) if course.sense > 0 else "clockwise"
+            sense = self._rotation(course.sense)
             first = _compass_name(headings[0])
             directions, direction_form = rng.choice(((f"{sense} from {first}", "f"), (f"{sense}, starting {first}", "s"),
                                                      (f"{sense}, first leg {first}", "g")))
@@ -985,7 +990,7 @@ class RoverWording:
         plain = not any("," in t or ":" in t for t, _ in inner)
         text = (", " if plain else "; then ").join(t for t, _ in inner)
         forms = "&".join(f for _, f in inner)
-        times = {2: "twice", 3: "three times", 4: "four times"}[repeat.times]
+        times = TIMES[repeat.times]
         if repeat.again:
             more = {1: ("Again", "Once more", "Same again"), 2: ("Twice more", "Two more times"),
                     3: ("Three more times",)}[repeat.times - 1]
@@ -1067,7 +1072,7 @@ class RoverWording:
             else:
                 directions = ", ".join(words[:-1]) + " and " + words[-1]
         first = _compass_name(headings[0])
-        sense = rng.choice(("counter-clockwise", "anticlockwise")) if course.sense > 0 else "clockwise"
+        sense = self._rotation(course.sense)
         if not all(h % 45 == 0 for h in headings) or (course.name not in ("zigzag", "figure-8") and rng.random() < 0.4):
             directions = rng.choice((f"{sense}, the first side going {first}", f"{sense}, starting {first}ward",
                                      f"{sense} with the first leg {first}"))
@@ -1219,7 +1224,7 @@ class RoverWording:
                                (f"{text}, and once more", f"ag2[{forms}]"),
                                (f"{text} and repeat that once", f"ag3[{forms}]"))
                               + (((f"{text}, then the same again", f"ag7[{forms}]"),) if self.revision >= 4 else ()))
-        times = {2: "twice", 3: "three times", 4: "four times"}[repeat.times]
+        times = TIMES[repeat.times]
         digits = f"{repeat.times} times"
         if isinstance(repeat.steps[0], (Shape, Course)):
             laps = {2: "two", 3: "three"}[repeat.times]
@@ -1357,6 +1362,11 @@ class RoverWording:
         if opener and not opener.endswith(". "):
             text = text[0].lower() + text[1:] if not text.startswith("After") else text
         return opener + text + closer, f"scenario/{form}", tags
+
+
+def _body_direction(step: Drive) -> str:
+    """The direction word (forward, back, left, right) of a body move along one axis."""
+    return ("forward" if step.a > 0 else "back") if step.a else ("left" if step.b > 0 else "right")
 
 
 def _leg_words(step: Step) -> tuple[float, str] | None:
