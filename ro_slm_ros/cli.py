@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from . import config
+from .correction import STRATEGIES
 from .profiles import PROFILES
 from .prompt import ALL_PROMPT_STYLES
 
@@ -117,6 +118,8 @@ def evaluate(args: argparse.Namespace) -> int:
         overrides["model.prompt_style"] = args.prompt_style
     if args.max_candidates is not None:
         overrides["model.max_candidates"] = args.max_candidates
+    if args.correction_strategy:
+        overrides["model.correction_strategy"] = args.correction_strategy
     try:
         params = profile_params(args, overrides)
     except ValueError as err:
@@ -288,6 +291,8 @@ def build_parser() -> argparse.ArgumentParser:
     eval_cmd.add_argument("--self-correct", action="store_true",
                           help="gguf source: choose programs as roslm_node does (model.max_candidates and friends)")
     eval_cmd.add_argument("--max-candidates", type=int, help="override model.max_candidates for --self-correct")
+    eval_cmd.add_argument("--correction-strategy", choices=STRATEGIES,
+                          help="override model.correction_strategy for --self-correct")
     eval_cmd.add_argument("--out", type=Path, required=True)
     eval_cmd.set_defaults(run=evaluate)
 

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 
 import yaml
 
-from .correction import CorrectionSettings
+from .correction import STRATEGIES, CorrectionSettings
 from .executor import ExecutionLimits
 from .profiles import PROFILES
 from .prompt import ALL_PROMPT_STYLES
@@ -51,7 +51,8 @@ PARAMETERS: tuple[ParamSpec, ...] = (
     ParamSpec("model.grammar", False, "constrain decoding to the program language's GBNF grammar, derived from the profile's skill contract (ro_slm_ros/grammar.py): only existing skills and functions can be written; off by default, see docs/results.md for its measured cost"),
     ParamSpec("model.max_candidates", CorrectionSettings.max_candidates, "self-correction: programs drawn after a first one that pre-flight or the consistency check refuses; 0 flies the first program that passes pre-flight"),
     ParamSpec("model.correction_budget_s", CorrectionSettings.budget_s, "self-correction: seconds after which no further program is drawn"),
-    ParamSpec("model.correction_temperature", CorrectionSettings.temperature, "self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...)"),
+    ParamSpec("model.correction_strategy", CorrectionSettings.strategy, "self-correction: how the extra programs are drawn: 'branch' (the greedy program overruled at its closest calls, one each: the runner-up token there, then greedy) or 'sample' (at model.correction_temperature)", STRATEGIES),
+    ParamSpec("model.correction_temperature", CorrectionSettings.temperature, "self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...) under 'sample', or where the model records no decisions to branch at"),
     ParamSpec("model.min_agreement", 0.5, "share of clean candidates that must agree on the chosen plan before it counts as certain"),
     ParamSpec("vehicle.backend", "sim", "'sim' flies the roslm_sim_vehicle node; 'mavlink' flies a real autopilot; 'cmd_vel' (robot.profile rover) drives roslm_sim_rover or any rover on vehicle.cmd_vel_topic and vehicle.odom_topic", ("sim", "mavlink", "cmd_vel")),
     ParamSpec("vehicle.cmd_vel_topic", "/cmd_vel", "rover: the geometry_msgs/Twist velocity command topic"),
@@ -183,6 +184,7 @@ def execution_limits(params: dict[str, Any]) -> ExecutionLimits:
 def correction_settings(params: dict[str, Any]) -> CorrectionSettings:
     return CorrectionSettings(max_candidates=int(params["model.max_candidates"]),
                               budget_s=float(params["model.correction_budget_s"]),
+                              strategy=str(params["model.correction_strategy"]),
                               temperature=float(params["model.correction_temperature"]),
                               seed=int(params["model.seed"]))
 

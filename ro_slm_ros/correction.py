@@ -1,8 +1,13 @@
 """Onboard self-correction: draw programs until one passes pre-flight and agrees with the instruction.
 
 The first program is the model's greedy one. When pre-flight rejects it or the consistency check
-(``consistency.check``) has findings, up to ``max_candidates`` more are sampled (temperature
-``temperature``, seeds ``seed + 1``, ``seed + 2``, ...) within ``budget_s``. Among the candidates
+(``consistency.check``) has findings, up to ``max_candidates`` more are drawn within ``budget_s``.
+With ``strategy`` "branch" each is the greedy program overruled at one of its closest calls
+(``model.Branch``): the runner-up token is taken at the decision with the k-th smallest margin and
+decoding goes on greedily, so each candidate differs from the first at one decision the model was
+unsure of. Where the model knows no decisions (or too few), and under ``strategy`` "sample", they
+are sampled (temperature ``temperature``, seeds ``seed + 1``, ``seed + 2``, ...), which often
+repeats the greedy program when the model is sure of most tokens. Among the candidates
 that pass pre-flight with no finding, the action sequence that most of them share is chosen (the
 earliest such candidate on a tie); ``agreement`` is the share of those candidates that fly it.
 With no such candidate there is no choice, and the findings and rejections say why. Without a check
@@ -22,18 +27,26 @@ from .rehearsal import Plan
 if TYPE_CHECKING:  # model.py reads config, which reads CorrectionSettings from here
     from .model import CodeModel, Generation
 
+STRATEGIES = ("branch", "sample")
+
 # Actions that agree to this many decimals (0.1 m, 0.1 deg) count as the same flight.
 AGREEMENT_DECIMALS = 1
 
 
 @dataclass(frozen=True)
 class CorrectionSettings:
-    # Programs drawn after a first one that fails; 0 is single pass. 2 was chosen on the dev suite:
-    # more candidates fixed nothing more (docs/results.md, "Self-correction").
+    # Programs drawn after a first one that fails; 0 is single pass. Branching with 2 was chosen on
+    # the dev suites: 4 fixed one more task on each and flew more wrong programs instead of refusing
+    # them (docs/results.md, "Self-correction by branching").
     max_candidates: int = 2
     budget_s: float = 15.0
+    strategy: str = "branch"
     temperature: float = 0.7
     seed: int = 0
+
+    def __post_init__(self):
+        if self.strategy not in STRATEGIES:
+            raise ValueError(f"unknown self-correction strategy {self.strategy!r}; choose from {STRATEGIES}")
 
 
 @dataclass
@@ -89,16 +102,24 @@ def assess(instruction: str, generation: Generation, preflight: Callable[[str], 
 def choose(instruction: str, model: CodeModel, preflight: Callable[[str], Plan],
            settings: CorrectionSettings, check: Check | None = check) -> Choice:
     """Candidates for ``instruction`` and the one to fly, if any."""
+    from .model import Branch  # here, not at the top: model.py imports config, which imports this module
+
     started = time.monotonic()
     candidates = [assess(instruction, model.generate(instruction), preflight, check)]
     if settings.max_candidates == 0 or check is None:
         only = candidates[0]
         return Choice(candidates, only if only.plan is not None else None, 1.0 if only.plan is not None else 0.0)
     if not candidates[0].clean:
+        # read now: the decisions come from the model's latest generation
+        decisions = model.decisions(candidates[0].generation) if settings.strategy == "branch" else ()
+        closest = sorted(decisions, key=lambda decision: decision.margin)
         for number in range(1, settings.max_candidates + 1):
             if time.monotonic() - started >= settings.budget_s:
                 break
-            generation = model.generate(instruction, temperature=settings.temperature, seed=settings.seed + number)
+            if number <= len(closest):
+                generation = model.generate(instruction, branch=Branch.of(decisions, closest[number - 1]))
+            else:
+                generation = model.generate(instruction, temperature=settings.temperature, seed=settings.seed + number)
             candidates.append(assess(instruction, generation, preflight, check))
     return _select(candidates)
 

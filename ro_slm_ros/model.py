@@ -9,10 +9,35 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
 
+import numpy as np
+
 from . import config
 from .grammar import GrammarMatcher, program_grammar
 from .profiles import PROFILES
 from .prompt import chat_messages, program_text, untemplated_chat_format
+
+
+@dataclass(frozen=True)
+class Decision:
+    """One token of a greedy generation: at completion token ``step`` (0 is the first; the last
+    one ends the answer) it took ``token`` over ``runner_up`` by ``margin``, their logit
+    difference (small: a close call)."""
+    step: int
+    token: int
+    runner_up: int
+    margin: float
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A greedy generation to decode again with one decision overruled: it takes ``prefix`` (the
+    tokens before ``at``) again, ``at.runner_up`` instead of ``at.token``, and then goes on greedily."""
+    prefix: tuple[int, ...]
+    at: Decision
+
+    @classmethod
+    def of(cls, decisions: tuple[Decision, ...], at: Decision) -> "Branch":
+        return cls(tuple(decision.token for decision in decisions[:at.step]), at)
 
 
 @dataclass(frozen=True)
@@ -23,6 +48,7 @@ class Generation:
     prefill_s: float
     total_s: float
     prompt_style: str = ""  # the style the text was written under: a table style's text is not yet a program
+    sampled: bool = False  # drawn at a temperature above 0, so it has no greedy decisions
 
     @property
     def code(self) -> str:
@@ -44,8 +70,45 @@ class Generation:
 
 
 class CodeModel(Protocol):
-    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
-        """One program; ``temperature`` and ``seed`` override the model's own for this call."""
+    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None,
+                 branch: Branch | None = None) -> Generation:
+        """One program; ``temperature`` and ``seed`` override the model's own for this call. With
+        ``branch`` (made from this model's ``decisions``), the greedy program that it describes."""
+
+    def decisions(self, generation: Generation) -> tuple[Decision, ...]:
+        """The greedy decisions behind ``generation``, the model's latest; () where they are
+        unknown (a sampled generation, or a model that cannot tell)."""
+
+
+class _Follow:
+    """A llama.cpp logits processor that steers one greedy generation along a ``Branch``: at
+    completion step k it leaves only the branch's k-th token (its prefix, then the runner-up), and
+    after the branch it changes nothing. Taking the prefix again, rather than trusting the second
+    decoding to repeat it, keeps the candidate one decision away from the first program even where
+    llama.cpp's arithmetic differs between the two runs."""
+
+    def __init__(self, branch: Branch):
+        self.tokens = (*branch.prefix, branch.at.runner_up)
+        self.prompt_tokens: int | None = None
+
+    def __call__(self, input_ids: np.ndarray, scores: np.ndarray) -> np.ndarray:
+        if self.prompt_tokens is None:
+            self.prompt_tokens = len(input_ids)
+        step = len(input_ids) - self.prompt_tokens
+        if step < len(self.tokens):
+            token = self.tokens[step]
+            kept = scores[token]
+            scores[:] = -np.inf
+            scores[token] = kept
+        return scores
+
+
+def _decision(step: int, scores: np.ndarray, token: int) -> Decision:
+    """The decision of ``token`` among ``scores`` (the logits it was drawn from)."""
+    others = scores.copy()
+    others[token] = -np.inf
+    runner_up = int(np.argmax(others))
+    return Decision(step, token, runner_up, float(scores[token] - others[runner_up]))
 
 
 _GGML_LOG_LEVEL_ERROR = 4
@@ -147,19 +210,48 @@ class LlamaCppModel:
                     return context[:end], start
         return None
 
-    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None) -> Generation:
+    def decisions(self, generation: Generation) -> tuple[Decision, ...]:
+        """The decisions of a greedy ``generation``, the latest (one per completion token, and the
+        end): its completion is evaluated again in one batch with the logits of every position
+        kept, so a generation pays for this only when self-correction asks. () for a sampled
+        generation, with prompt lookup (a branch cannot be followed under drafting), or where the
+        tokens cannot be told apart."""
+        found = None if generation.sampled or self._llm.draft_model is not None else self.generation_tokens(generation)
+        if found is None:
+            return ()
+        tokens, start = found
+        context, batch = self._llm._ctx, self._llm._batch
+        replay = tokens[start - 1:]
+        context.kv_cache_seq_rm(-1, start - 1, -1)
+        batch.set_batch(replay, n_past=start - 1, logits_all=True)
+        context.decode(batch)
+        self._llm.n_tokens = len(tokens)
+        vocabulary = self._llm.n_vocab()
+        decisions = []
+        for step in range(len(replay)):
+            scores = np.ctypeslib.as_array(context.get_logits_ith(step), shape=(vocabulary,))
+            token = tokens[start + step] if start + step < len(tokens) else int(np.argmax(scores))
+            decisions.append(_decision(step, scores, token))
+        return tuple(decisions)
+
+    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None,
+                 branch: Branch | None = None) -> Generation:
+        from llama_cpp import LogitsProcessorList
+
         started = time.monotonic()
         first_token_at = None
         pieces: list[str] = []
         completion_tokens = 0
-        temperature = self.temperature if temperature is None else temperature
+        temperature = 0.0 if branch is not None else self.temperature if temperature is None else temperature
+        processors = [_Follow(branch)] if branch is not None else []
         constraint = {}
         if self._grammar is not None:
             if temperature == 0 and self._llm.draft_model is None:
-                from llama_cpp import LogitsProcessorList
-                constraint["logits_processor"] = LogitsProcessorList([self._grammar_matcher.greedy_first()])
+                processors.append(self._grammar_matcher.greedy_first())
             else:  # a sampled or drafted token is not the best one alone: mask every token
                 constraint["grammar"] = self._grammar
+        if processors:
+            constraint["logits_processor"] = LogitsProcessorList(processors)
         stream = self._llm.create_chat_completion(
             messages=chat_messages(instruction, self.prompt_style), temperature=temperature,
             max_tokens=self.max_tokens, seed=seed, stream=True, **constraint)
@@ -173,4 +265,5 @@ class LlamaCppModel:
         finished = time.monotonic()
         prompt_tokens = self._llm.n_tokens - completion_tokens
         return Generation("".join(pieces), max(prompt_tokens, 0), completion_tokens,
-                          (first_token_at or finished) - started, finished - started, self.prompt_style)
+                          (first_token_at or finished) - started, finished - started, self.prompt_style,
+                          temperature > 0)

@@ -58,14 +58,18 @@ class Recording:
         self.replays: list[tuple[list[int], int]] = []
         self.unmatched = 0
 
-    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None):
-        generation = self.model.generate(instruction, temperature, seed)
+    def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None,
+                 branch=None):
+        generation = self.model.generate(instruction, temperature, seed, branch)
         replay = self.model.generation_tokens(generation)
         if replay is None:
             self.unmatched += 1
         else:
             self.replays.append(replay)
         return generation
+
+    def decisions(self, generation):
+        return self.model.decisions(generation)
 
 
 class RawDecoder:

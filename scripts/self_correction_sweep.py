@@ -2,7 +2,7 @@
 
     .venv/bin/python scripts/self_correction_sweep.py RESULTS_DIR/results.json
 
-The run records every candidate program it drew (greedy first, then seeds 1, 2, ...). For each
+The run records every candidate program it drew (greedy first, then its branches or samples). For each
 k = 0..K this replays them through ``correction.choose`` with ``max_candidates`` k (no time
 budget) and scores the chosen program with the strict rule. It prints, per suite and k: strict
 successes, rejections, single-pass failures fixed or turned into rejections, and single-pass
@@ -33,8 +33,11 @@ class Replay:
     def __init__(self, codes: list[str]):
         self._codes = iter(codes)
 
-    def generate(self, instruction, temperature=None, seed=None) -> Generation:
+    def generate(self, instruction, temperature=None, seed=None, branch=None) -> Generation:
         return Generation(next(self._codes, ""), 0, 0, 0.0, 0.0)
+
+    def decisions(self, generation):
+        return ()  # none: the recorded candidates come back in their order either way
 
 
 def main() -> None:

@@ -62,8 +62,11 @@ class FixedModel:
     def __init__(self, text: str):
         self.text = text
 
-    def generate(self, instruction: str, temperature=None, seed=None) -> Generation:
+    def generate(self, instruction: str, temperature=None, seed=None, branch=None) -> Generation:
         return Generation(self.text, 10, 5, 0.01, 0.02)
+
+    def decisions(self, generation):
+        return ()
 
 
 def job_queue(tmp_path, vehicle=None, model=None, on_status=None, **kwargs):

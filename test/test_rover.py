@@ -164,8 +164,11 @@ class FixedProgram:
     def __init__(self, program: str):
         self.program = program
 
-    def generate(self, instruction, temperature=None, seed=None):
+    def generate(self, instruction, temperature=None, seed=None, branch=None):
         return Generation(f"```python\n{self.program}\n```", 10, 5, 0.001, 0.002)
+
+    def decisions(self, generation):
+        return ()
 
 
 class RoverGraph(LocalGraph):

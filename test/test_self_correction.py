@@ -5,11 +5,12 @@ import time
 import pytest
 from std_msgs.msg import String
 
+from ro_slm_ros import config
 from ro_slm_ros.composition import LocalGraph
 from ro_slm_ros.correction import CorrectionSettings, choose
 from ro_slm_ros.jobs import JobQueue
 from ro_slm_ros.mission import MissionRunner
-from ro_slm_ros.model import Generation
+from ro_slm_ros.model import Branch, Decision, Generation, LlamaCppModel
 from ro_slm_ros.vehicles.kinematic import BENCHMARK_START, SimulatedVehicle
 
 from test_hardening import Recorder
@@ -21,18 +22,25 @@ REFUSED = "aw.fly_to([80, 0, -10])"
 
 
 class ScriptedModel:
-    """Returns its programs in order, one per call (the last one again once they run out)."""
+    """Returns its programs in order, one per call (the last one again once they run out); the
+    first one's greedy decisions are ``decisions``."""
 
-    def __init__(self, *programs: str, delay_s: float = 0.0):
+    def __init__(self, *programs: str, delay_s: float = 0.0, decisions: tuple[Decision, ...] = ()):
         self.programs = list(programs)
         self.calls: list[tuple[float | None, int | None]] = []
+        self.branches: list[Branch | None] = []
         self.delay_s = delay_s
+        self.first_decisions = decisions
 
-    def generate(self, instruction, temperature=None, seed=None):
+    def generate(self, instruction, temperature=None, seed=None, branch=None):
         self.calls.append((temperature, seed))
+        self.branches.append(branch)
         time.sleep(self.delay_s)
         text = self.programs[min(len(self.calls), len(self.programs)) - 1]
         return Generation(text, 10, 5, 0.001, 0.002 + self.delay_s)
+
+    def decisions(self, generation):
+        return self.first_decisions if generation.text == self.programs[0] else ()
 
 
 def preflight():
@@ -48,11 +56,55 @@ def test_a_clean_first_program_is_flown_without_resampling():
 
 def test_resampling_replaces_a_program_the_check_refutes():
     model = ScriptedModel(WRONG, RIGHT, RIGHT, WRONG)
-    choice = choose(INSTRUCTION, model, preflight(), CorrectionSettings(max_candidates=3, seed=7, temperature=0.6))
+    choice = choose(INSTRUCTION, model, preflight(), CorrectionSettings(max_candidates=3, strategy="sample", seed=7, temperature=0.6))
     assert choice.chosen.generation.text == RIGHT
     assert choice.agreement == 1.0
     assert model.calls == [(None, None), (0.6, 8), (0.6, 9), (0.6, 10)]
     assert "8 m" in choice.candidates[0].findings[0].message
+
+
+DECISIONS = (Decision(0, 11, 21, 3.0), Decision(1, 12, 22, 0.5), Decision(2, 13, 23, 1.5))
+
+
+def test_branching_overrules_the_first_program_at_its_closest_calls_then_samples():
+    model = ScriptedModel(WRONG, REFUSED, REFUSED, REFUSED, RIGHT, decisions=DECISIONS)
+    choice = choose(INSTRUCTION, model, preflight(), CorrectionSettings(max_candidates=4, strategy="branch"))
+    assert choice.chosen.generation.text == RIGHT
+    assert model.branches == [None, Branch((11,), DECISIONS[1]), Branch((11, 12), DECISIONS[2]),
+                              Branch((), DECISIONS[0]), None]
+    assert model.calls == [(None, None)] * 4 + [(0.7, 4)]
+
+
+def test_sampling_never_branches_and_a_model_without_decisions_is_sampled():
+    sampled = ScriptedModel(WRONG, RIGHT, decisions=DECISIONS)
+    choose(INSTRUCTION, sampled, preflight(), CorrectionSettings(max_candidates=2, strategy="sample"))
+    assert sampled.branches == [None, None, None] and sampled.calls[1:] == [(0.7, 1), (0.7, 2)]
+    unknown = ScriptedModel(WRONG, RIGHT)
+    choice = choose(INSTRUCTION, unknown, preflight(), CorrectionSettings(max_candidates=1, strategy="branch"))
+    assert choice.chosen.generation.text == RIGHT and unknown.calls == [(None, None), (0.7, 1)]
+
+
+def test_an_unknown_strategy_is_refused():
+    with pytest.raises(ValueError, match="unknown self-correction strategy 'beam'"):
+        CorrectionSettings(strategy="beam")
+
+
+def test_a_llama_generation_branches_at_a_decision_and_keeps_the_tokens_before_it():
+    shipped = config.model_choice(config.DEFAULTS)
+    model = LlamaCppModel(shipped.path, shipped.lora_path, shipped.prompt_style, n_threads=1)
+    instruction = "Fly 4 m forward, then turn left 90 degrees."
+    first = model.generate(instruction)
+    decisions = model.decisions(first)
+    tokens = [decision.token for decision in decisions]
+    assert [decision.step for decision in decisions] == list(range(len(tokens)))
+    assert model._llm.detokenize(tokens[:-1]).decode() == first.text  # the last one ends the answer
+    assert all(decision.runner_up != decision.token for decision in decisions)
+    closest = min(decisions, key=lambda decision: decision.margin)
+    second = model.generate(instruction, branch=Branch.of(decisions, closest))
+    followed = [decision.token for decision in model.decisions(second)]
+    assert followed[:closest.step + 1] == [*tokens[:closest.step], closest.runner_up]
+    assert model.generate(instruction).text == first.text  # plain greedy generation is as before
+    assert model.decisions(model.generate(instruction, temperature=0.7, seed=1)) == ()
 
 
 def test_the_budget_stops_resampling():

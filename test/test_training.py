@@ -393,6 +393,9 @@ def test_the_recipes_resolve():
     assert shipped.prompt_style == "moves" and "moves26 + moves27 + moves28 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_moves.yaml")  # the mean of its last three stages
     assert "moves26 + moves27 -> export/model.lora.gguf" in recipe.describe(config / "recipe_moves2627.yaml")  # not shipped
+    sixth = recipe.load_recipe(config / "recipe_moves2729.yaml")  # a sixth stage, not shipped
+    assert sixth.stages[:5] == shipped.stages and "moves27 + moves28 + moves29 -> export/model.lora.gguf" in recipe.describe(
+        config / "recipe_moves2729.yaml")
     before = recipe.load_recipe(config / "recipe_moves_mean2425.yaml")  # shipped before, its first two stages
     assert before.stages == shipped.stages[:2] and "moves24 + moves25 -> export/model.lora.gguf" in recipe.describe(
         config / "recipe_moves_mean2425.yaml")
