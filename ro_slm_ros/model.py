@@ -212,26 +212,37 @@ class LlamaCppModel:
 
     def decisions(self, generation: Generation) -> tuple[Decision, ...]:
         """The decisions of a greedy ``generation``, the latest (one per completion token, and the
-        end): its completion is evaluated again in one batch with the logits of every position
-        kept, so a generation pays for this only when self-correction asks. () for a sampled
-        generation, with prompt lookup (a branch cannot be followed under drafting), or where the
-        tokens cannot be told apart."""
-        found = None if generation.sampled or self._llm.draft_model is not None else self.generation_tokens(generation)
+        end): its completion is evaluated again, ``n_batch`` tokens at a time, with the logits of
+        every position kept, so a generation pays for this only when self-correction asks. () for
+        a sampled generation, one cut at ``max_tokens`` (it has no end), under prompt lookup (a
+        branch cannot be followed under drafting) or the grammar (the raw logits are not what it
+        chose from), or where the tokens cannot be told apart or llama.cpp refuses the replay."""
+        if (generation.sampled or generation.completion_tokens >= self.max_tokens
+                or self._llm.draft_model is not None or self._grammar is not None):
+            return ()
+        found = self.generation_tokens(generation)
         if found is None:
             return ()
         tokens, start = found
-        context, batch = self._llm._ctx, self._llm._batch
-        replay = tokens[start - 1:]
-        context.kv_cache_seq_rm(-1, start - 1, -1)
-        batch.set_batch(replay, n_past=start - 1, logits_all=True)
-        context.decode(batch)
-        self._llm.n_tokens = len(tokens)
+        context, batch, size = self._llm._ctx, self._llm._batch, self._llm.n_batch
+        if not context.kv_cache_seq_rm(-1, start - 1, -1):
+            return ()
+        self._llm.n_tokens = start - 1  # what the cache holds until the replay is done
         vocabulary = self._llm.n_vocab()
         decisions = []
-        for step in range(len(replay)):
-            scores = np.ctypeslib.as_array(context.get_logits_ith(step), shape=(vocabulary,))
-            token = tokens[start + step] if start + step < len(tokens) else int(np.argmax(scores))
-            decisions.append(_decision(step, scores, token))
+        for first in range(start - 1, len(tokens), size):
+            chunk = tokens[first:first + size]
+            batch.set_batch(chunk, n_past=first, logits_all=True)
+            try:
+                context.decode(batch)
+            except RuntimeError:
+                return ()
+            self._llm.n_tokens = first + len(chunk)
+            for row in range(len(chunk)):  # row ``row`` predicts the token at first + row + 1
+                scores = np.ctypeslib.as_array(context.get_logits_ith(row), shape=(vocabulary,))
+                position = first + row + 1
+                token = tokens[position] if position < len(tokens) else int(np.argmax(scores))
+                decisions.append(_decision(position - start, scores, token))
         return tuple(decisions)
 
     def generate(self, instruction: str, temperature: float | None = None, seed: int | None = None,

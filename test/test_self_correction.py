@@ -89,22 +89,49 @@ def test_an_unknown_strategy_is_refused():
         CorrectionSettings(strategy="beam")
 
 
-def test_a_llama_generation_branches_at_a_decision_and_keeps_the_tokens_before_it():
+def shipped_model(**kwargs) -> LlamaCppModel:
     shipped = config.model_choice(config.DEFAULTS)
-    model = LlamaCppModel(shipped.path, shipped.lora_path, shipped.prompt_style, n_threads=1)
-    instruction = "Fly 4 m forward, then turn left 90 degrees."
-    first = model.generate(instruction)
+    return LlamaCppModel(shipped.path, shipped.lora_path, shipped.prompt_style, n_threads=1, **kwargs)
+
+
+BRANCHED = "Fly 4 m forward, then turn left 90 degrees."
+
+
+def test_a_llama_generation_branches_at_a_decision_and_keeps_the_tokens_before_it():
+    import llama_cpp
+
+    model = shipped_model()
+    first = model.generate(BRANCHED)
     decisions = model.decisions(first)
     tokens = [decision.token for decision in decisions]
     assert [decision.step for decision in decisions] == list(range(len(tokens)))
-    assert model._llm.detokenize(tokens[:-1]).decode() == first.text  # the last one ends the answer
-    assert all(decision.runner_up != decision.token for decision in decisions)
+    assert model._llm.detokenize(tokens[:-1]).decode() == first.text
+    assert llama_cpp.llama_vocab_is_eog(llama_cpp.llama_model_get_vocab(model._llm.model), tokens[-1])
+    assert all(decision.margin > -0.01 for decision in decisions)  # greedy took the best token each time
     closest = min(decisions, key=lambda decision: decision.margin)
-    second = model.generate(instruction, branch=Branch.of(decisions, closest))
+    second = model.generate(BRANCHED, branch=Branch.of(decisions, closest))
     followed = [decision.token for decision in model.decisions(second)]
     assert followed[:closest.step + 1] == [*tokens[:closest.step], closest.runner_up]
-    assert model.generate(instruction).text == first.text  # plain greedy generation is as before
-    assert model.decisions(model.generate(instruction, temperature=0.7, seed=1)) == ()
+    assert model.generate(BRANCHED).text == first.text  # plain greedy generation is as before
+    assert model.decisions(model.generate(BRANCHED, temperature=0.7, seed=1)) == ()
+
+
+def test_the_replay_in_small_batches_gives_the_same_decisions():
+    whole, chunked = shipped_model(), shipped_model()
+    chunked._llm.n_batch = 8  # below the completion's length: the replay takes several decodes
+    one, other = whole.decisions(whole.generate(BRANCHED)), chunked.decisions(chunked.generate(BRANCHED))
+    assert len(one) > 16 and [(d.token, d.runner_up) for d in one] == [(d.token, d.runner_up) for d in other]
+    assert all(abs(a.margin - b.margin) < 0.05 for a, b in zip(one, other))
+
+
+def test_under_the_grammar_or_a_token_limit_there_is_no_branch():
+    from ro_slm_ros import contract
+    from ro_slm_ros.grammar import program_grammar
+
+    constrained = shipped_model(grammar=program_grammar(contract.API))
+    assert constrained.decisions(constrained.generate(BRANCHED)) == ()
+    cut = shipped_model(max_tokens=5)
+    assert cut.decisions(cut.generate(BRANCHED)) == ()
 
 
 def test_the_budget_stops_resampling():
