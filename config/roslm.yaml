@@ -32,7 +32,7 @@
     model.correction_budget_s: 15.0
     # self-correction: how the extra programs are drawn: 'branch' (the greedy program overruled at its closest calls, one each: the runner-up token there, then greedy) or 'sample' (at model.correction_temperature)
     model.correction_strategy: "branch"
-    # self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...) under 'sample', or where the model records no decisions to branch at
+    # self-correction: sampling temperature of the extra programs (seeds model.seed + 1, + 2, ...) under 'sample', or where the model knows no decisions to branch at (the grammar, prompt lookup, a sampled first program or one cut at model.max_tokens)
     model.correction_temperature: 0.7
     # share of clean candidates that must agree on the chosen plan before it counts as certain
     model.min_agreement: 0.5

@@ -36,8 +36,8 @@ AGREEMENT_DECIMALS = 1
 @dataclass(frozen=True)
 class CorrectionSettings:
     # Programs drawn after a first one that fails; 0 is single pass. Branching with 2 was chosen on
-    # the dev suites: 4 fixed one more task on each and flew more wrong programs instead of refusing
-    # them (docs/results.md, "Self-correction by branching").
+    # the dev suites: 4 fixed nothing more on the drone's and one more task on the rover's, and flew
+    # more wrong programs instead of refusing them (docs/results.md, "Self-correction by branching").
     max_candidates: int = 2
     budget_s: float = 15.0
     strategy: str = "branch"
