@@ -5,31 +5,46 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
 * distances with a unit, in digits or words ("12 m", "five metres", "2.5 meters", "one and a half
   metres", "a four-metre box"), and a bare number right after a direction word ("forward eight");
 * relative turns: a turn verb with an angle ("turn right 90", "rotate 45 degrees", "yaw left
-  four-five"), "turn around", "a quarter turn", "a half turn", "an eighth of a turn";
+  four-five"), "turn around", "a quarter turn", "a half turn", "an eighth of a turn", "30 degrees
+  further clockwise", a step that is only "do a 180";
 * slopes: "30 degrees below the horizontal", "an angle of 30 degrees from the horizontal axis";
 * absolute headings: "face east", "the nose points south-west", "heading 090", "bearing 300";
 * absolute heights: "climb to 15 m", "bring it down to 4 m", "level off at 20 m", "an altitude of
   6 m", "altitude to 12 m", "18 m altitude", "until you are 12 m up", and in the terse register
   "climb to 18";
 * shapes with a side: "a 5 m square", "a triangle with 7 m sides", "a hexagon with 6 m sides", "four
-  legs of 5 metres", "a 10 m by 5 m rectangle";
+  legs of 5 metres", "a 10 m by 5 m rectangle", and at a sentence's start "square, side 4 m" or
+  "square, 5 m, ..."; how often a shape of a side is flown ("two 5 m squares", "three laps of a 3 m
+  square") and, where the text names one shape, "twice round", "two laps of the square", "repeat
+  that square" (never where shapes share a side);
+* joint moves: "forward 5 m and up 5 m together", "10 m forward and 3 m up simultaneously", "at
+  once", "in one go" tie the distances with a unit of their clause into one move;
 * repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
 * the number of steps, in instructions that have no shape, repetition or return in them;
 * returns to the start: "return to the start point", "come home", "back to where you started";
 * directions of stated distances, in a step with one distance and one direction word ("8 m west",
-  "climb 4 m", "strafe right 5 m") and nothing that bends it (a shape, a slope, a turn, a diagonal).
+  "climb 4 m", "strafe right 5 m", "a 5 m sidestep right", a bare "back 3 m") and nothing that bends
+  it (a shape, a slope, a turn, a diagonal).
 
 It finds a statement accounted for when the plan has, respectively: a move whose length, horizontal
 length, or world or body component is that distance (a bare number may also be a turn); a turn of
 that size either way; a move at that slope; a pose at that heading or height (the start counts);
-as many moves of the side as the shape has legs; as many moves or turns of that size as the count;
+as many moves of the side as the shape has legs, times its laps (where it is flown more than once,
+a move of two sides counts twice: a figure-8's middle); one move whose parts along distinct axes
+are the joint distances; as many moves or turns of that size as the count;
 a pose back over the start after the plan has left it; a move whose component along the stated
 direction is that distance (a compass point or up/down along the world axis; forward, backward,
 left, right along the body axis of the heading before the move, or along the world axis too where
 the sentence names the world frame).
-Outside shapes and reordered text ("before", "after", "first"), a distance stated twice needs two moves;
+Outside shapes named with a size, curves ("radius", "loop", "orbit", "arc") and reordered text
+("before", "after", "first"), a distance stated twice needs two moves (or one of twice the length);
 without shapes, repetitions or returns, the plan has no more moves than stated distances and no more
-turns than stated turns.
+turns than stated turns. Where every distance is stated as a step's one distance along one direction
+word, in two steps or more, with no bare number, height, slope or number it cannot read, and no word
+says a move may span two axes (a joint phrase or any of ``_SPANNING``'s: a diagonal or a compass
+point between two, a slope or an angle, a curve, a shape, a return or a retrace, a place, point,
+height or altitude to go to, "while", "straight", "across", "smoothly"), each move is along one
+axis, world or body ("fly 6 m east, then climb 3 m" is two moves).
 
 It never claims more than it can see. A number it cannot tie to a statement ("10 by 5 metres", "three
 climbs in all"), a repetition whose antecedent may be a shape ("fly the same box again"), or an
@@ -38,6 +53,7 @@ step ties one distance to one direction word.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import re
 from dataclasses import dataclass, field
@@ -107,7 +123,7 @@ _SLANTED = re.compile(r"\b(?:horizon|horizontal|level|slope|angle|diagonal|plane
 # Anything in a step that makes its distance something other than one axis of one move.
 _BENT = re.compile(r"[#]|\b(?:square|box|rectangle|triangle|shape|zig|lap|loop|orbit|circle|circuit|figure"
                    r"|diagonal|slope|angle|deg|plane|direction|top|bottom|upper|turn|rotate|yaw|face|facing|heading"
-                   r"|bearing|pattern|leg|side|corner|times|twice|thrice|again|repeat|return|retrac|revers|back\b"
+                   r"|bearing|pattern|leg|sides?\b|corner|times|twice|thrice|again|repeat|return|retrac|revers|back\b"
                    r"|same|each|every|total|all|more|further|another|half|both|way|toward|towards|from|per|instead"
                    r"|not|n't|never)")
 # Words after which "do it again" may refer to a whole shape, whose moves the text does not spell out.
@@ -121,13 +137,30 @@ _UNCOUNTED_WORDS = re.compile(
     r"|retrac|revers|undo|start|began|begin|original|mirror|corner|leg|side|round)"
     r"|\b(?:again|times|twice|thrice|more|came|same|home|each|every|all|pair|once|both|until|keep|in turn)\b"
     r"|\bback\b(?!(?: up| off| away)? \d)")  # "back 5 m" is a move, "come back" a return
+# "forward 5 and up 5 together", "10 m forward and 3 m up simultaneously": the distances of one move.
+_JOINT = re.compile(r"\b(?:at once|at the same time|simultaneously|together"
+                    r"|in one (?:[a-z]+ )?(?:go|move|motion|diagonal)|as one (?:[a-z]+ )?(?:move|motion|diagonal)"
+                    r"|in a single (?:[a-z]+ )?(?:move|motion|diagonal))\b")
+# What may let one move span two axes without the words above: a diagonal, a slope or an angle, a
+# curve, a shape's legs, a return or a retrace, a place or a height to go to.
+_SPANNING = re.compile(r"\bat \d[\d.]* deg|\d deg(?:\s+[a-z]+)?\s+(?:climb|descent|ascent|dive|rise|drop|up|down"
+                       r"|upward|downward)|\b(?:diagonal|slant|slope|angle|horizon|horizontal|level|plane|incline"
+                       r"|while|whilst|as you|straight|direct|directly|beeline|point|waypoint|position|place|spot"
+                       r"|offset|relative|towards?|across|north-east|north-west|south-east|south-west"
+                       r"|(?:forward|back)-(?:left|right)|home|start|began|came|return|retrac|revers|undo|back|same"
+                       r"|circle|semicircle|spiral|orbit|star|heart|arc|curve|single|line|combined|one straight"
+                       r"|one leg|smooth\w*|altitude|height|of here|(?:ne|nw|se|sw)\b)|\bto \d"
+                       r"|\b(?:square|box|rectangle|triangle|pentagon|hexagon|octagon|shape|zig|lap|loop|figure|pattern"
+                       r"|route|path|circuit|polygon|parallelogram|diamond|corner|leg|side)")
+# A curved path's radius or a loop's length is not a move of its own.
+_CURVED = re.compile(r"\b(?:radius|diameter|loop|orbit|circl\w*|semicircl\w*|arc|spiral|curve)")
 _TURN_WORDS = re.compile(r"\b(?:turn|rotate|yaw|face|facing|faces|point|points|pointing|pan|swing|sweep|spin"
                          r"|heading|bearing|look|nose|orient)")
 
 
 @dataclass(frozen=True)
 class Finding:
-    kind: str  # distance, direction, return, turn, slope, heading, height, shape, repetition, steps
+    kind: str  # distance, direction, return, turn, slope, heading, height, shape, joint, repetition, steps
     message: str
 
     def __str__(self) -> str:
@@ -160,6 +193,12 @@ class _Motion:
         forward = dx * math.cos(yaw) + dy * math.sin(yaw)
         right = -dx * math.sin(yaw) + dy * math.cos(yaw)
         return [math.hypot(dx, dy, dz), math.hypot(dx, dy), abs(dx), abs(dy), abs(dz), abs(forward), abs(right)]
+
+    @property
+    def axes(self) -> tuple[list[float], list[float]]:
+        """The move's parts along the world axes (x, y, z) and along the body axes (forward, right, z)."""
+        lengths = self.lengths
+        return lengths[2:5], lengths[5:] + [lengths[4]]
 
     def along(self, word: str, world_frame_named: bool) -> list[float]:
         """Signed components of the move along the direction ``word`` names: a body word along the body
@@ -289,16 +328,37 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                 findings.append(Finding("direction", f"the instruction says {d:g} m {word}, but no move in the plan "
                                                      f"goes {d:g} m {word} (moves: {lengths_flown()})"))
 
-    if not _SHAPE_WORDS.search(text) and not _ORDER_WORDS.search(text):
-        # Outside shapes, whose sides the text states again leg by leg, each stated distance is its own move.
+    if not _ORDER_WORDS.search(text) and not _sized_shape(text) and not _CURVED.search(text):
+        # Outside shapes named with a size, which the text may state again leg by leg, each stated
+        # distance is its own move.
         sizes = [x for said in steps for x in said.distances + said.bare]
         for d in sorted(set(sizes)):
             stated = sum(_close(d, x) for x in sizes)
-            flown = sum(_parts(d, m) for m in moves) + sum(fits_turn(d, m) for m in turns)
+            flown = sum(_parts(d, m) or 2 * _close(2 * d, m.lengths[0]) for m in moves) + \
+                sum(fits_turn(d, m) for m in turns)
             if 1 < stated > flown:
                 findings.append(Finding("distance", f"the instruction states a distance of {d:g} {stated} times, "
                                                     f"but the plan has {flown} move{'s' if flown != 1 else ''} "
                                                     f"of {d:g} m"))
+
+    for group in _joint_groups(text):
+        if not any(_spans(group, m) for m in moves):
+            findings.append(Finding("joint", f"the instruction states {' and '.join(f'{d:g} m' for d in group)} as "
+                                             f"one move, but no move in the plan has those parts together "
+                                             f"(moves: {lengths_flown()})"))
+    # Only where every stated distance is a step's one distance along one direction word, in two
+    # steps or more, and nothing else is stated that a move could carry along.
+    directed = [d for said in steps for d in said.directed]
+    plain = len(directed) >= 2 and all(len(said.directed) == len(said.distances) and not
+                                       (said.bare or said.heights or said.slopes or said.unread_numbers)
+                                       for said in steps)
+    if plain and not _JOINT.search(text) and not _SPANNING.search(text):
+        for m in moves:
+            if m.counted and _axes(m) > 1:
+                findings.append(Finding("joint", f"the plan flies a {m.lengths[0]:.3g} m move along {_axes(m)} "
+                                                 f"axes at once, but the instruction states each move along one "
+                                                 f"axis and nothing flown at once"))
+                break
 
     if _RETURN_HOME.search(text):
         away = [math.dist(p[:2], poses[0][:2]) > HOME_TOLERANCE_M for p in poses]
@@ -308,8 +368,15 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                                               f"comes back over it (it ends {math.dist(poses[-1][:2], poses[0][:2]):.3g}"
                                               f" m away)"))
 
-    for side, legs, shape in _shapes(text):
-        flown = sum(fits_move(side, m) for m in moves)
+    shapes = _shapes(text)
+    names, sides = {shape for _, _, shape in shapes}, {side for side, _, _ in shapes}
+    one_shape = len(names) == 1 and (len(sides) == 1 or names == {"rectangle"})
+    for side, legs, shape in shapes:
+        laps = _laps(text, side, one_shape)
+        legs *= laps
+        # where the shape is flown more than once, two collinear sides may be one move: a figure-8's
+        # middle, where its squares' legs meet
+        flown = sum(1 if fits_move(side, m) else 2 * (laps > 1 and _close(2 * side, m.lengths[0])) for m in moves)
         if flown < legs:
             findings.append(Finding("shape", f"the instruction asks for a {shape} with {side:g} m sides, but the "
                                              f"plan has {flown} move{'s' if flown != 1 else ''} of {side:g} m, "
@@ -338,11 +405,41 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
     return findings
 
 
+def _joint_groups(text: str) -> list[list[float]]:
+    """The distances with a unit that each joint phrase ties into one move: those of the clause it is
+    in (up to a comma, a semicolon, a colon, "then", "before" or "after"), when there are two or three."""
+    groups = []
+    for sentence in _sentences(text):
+        if _SLANTED.search(sentence):
+            continue
+        for clause in re.split(r"[,;:]|\b(?:then|after|before)\b", sentence):
+            if _JOINT.search(clause):
+                distances = _read_step(clause).distances
+                if 2 <= len(distances) <= 3:
+                    groups.append(distances)
+    return groups
+
+
+def _spans(group: list[float], m: _Motion) -> bool:
+    """Whether one move's parts along distinct axes (world, body, or horizontal and vertical) are ``group``."""
+    world, body = m.axes
+    for axes in (world, body, [m.lengths[1], world[2]]):
+        if len(axes) >= len(group) and any(all(_close(d, axes[i]) for d, i in zip(group, chosen))
+                                           for chosen in itertools.permutations(range(len(axes)), len(group))):
+            return True
+    return False
+
+
+def _axes(m: _Motion) -> int:
+    """The fewest axes, world or body, that the move has a part along."""
+    return min(sum(part > DISTANCE_TOLERANCE_M for part in axes) for axes in m.axes)
+
+
 def _parts(d: float, m: _Motion) -> int:
     """How many stated distances of ``d`` one move can account for: one per matching axis ("3 m north and
     3 m east in one move"), or one for its length."""
-    length, horizontal, *world = m.lengths[:5]
-    body = m.lengths[5:]
+    length, horizontal = m.lengths[:2]
+    world, body = m.axes
     return max(sum(_close(d, x) for x in world), sum(_close(d, x) for x in body), int(_close(d, length)),
                int(_close(d, horizontal)))
 
@@ -432,6 +529,8 @@ def _read_step(step: str) -> _Statements:
         s = re.sub(pattern, lambda m: "#" * len(m.group(0)), s)
     s = _take(rf"{_TURN_VERB}((?:\s+(?!to\b|heading\b|bearing\b|track\b)[a-z']+){{0,4}}?)\s+({_NUM})\b(?! m)",
               s, said.turns, group=2)
+    s = _take(rf"({_NUM}) deg (?:further|more) (?:clockwise|counter-clockwise|anti-?clockwise)", s, said.turns)
+    s = _take(r"\b(?:do|make|pull|perform) an? (180|90)\s*$", s, said.turns)
     said.turns += [180.0] * len(re.findall(r"\bturn(?:ing|s)? (?:a)?round\b|\bhalf turn\b", s))
     said.turns += [90.0] * len(re.findall(r"\bquarter turn\b", s))
     said.turns += [45.0] * len(re.findall(r"\beighth of a turn\b", s))
@@ -439,6 +538,8 @@ def _read_step(step: str) -> _Statements:
     headed = _HEADED_WORD.findall(s)
     if len(distances) == 1 and len(headed) == 1 and not _BENT.search(s):
         said.directed.append((float(distances[0]), headed[0]))
+    elif re.fullmatch(rf"back\s+{_DIST}", s.strip()):
+        said.directed.append((float(distances[0]), "backward"))  # terse "back 3 m" is a move; "fly back 3 m" may return
     s = _take(_DIST, s, said.distances)
     s = _take(rf"{_DIRECTION}\s+(?:(?:off|up|down|over|by|another|more|further)\s+)?({_NUM})\b(?! m| deg)", s,
               said.bare)
@@ -459,6 +560,11 @@ def _shapes(text: str) -> list[tuple[float, int, str]]:
         for match in re.finditer(pattern, text):
             side, shape = (match.group(1), match.group(2)) if match.group(1)[0].isdigit() else match.group(2, 1)
             found.append((float(side), _SHAPES[shape], shape))
+    # terse: "square, 5 m, ...", "square, side 4 m"
+    for match in re.finditer(rf"(?:^|[.;:]\s*)(?:({names}),\s+(?:sides?\s+)?{_DIST}(?=\s*,)|({names}),?\s+sides?\s+"
+                             rf"{_DIST})", text):
+        shape = match.group(1) or match.group(3)
+        found.append((float(match.group(2) or match.group(4)), _SHAPES[shape], shape))
     for match in re.finditer(rf"\b(\d+) (?:legs|sides) of {_DIST}", text):
         found.append((float(match.group(2)), int(match.group(1)), "path"))
     # "a 10 m by 5 m rectangle", "rectangle 20 m by 10 m", "a rectangle with 9 m and 4 m sides"
@@ -468,6 +574,36 @@ def _shapes(text: str) -> list[tuple[float, int, str]]:
             (float(match.group(3)), float(match.group(4)))
         found += [(a, 4, "rectangle")] if a == b else [(a, 2, "rectangle"), (b, 2, "rectangle")]
     return sorted(set(found))
+
+
+def _sized_shape(text: str) -> bool:
+    """Whether the text names a shape with a size ("a 5 m square", "legs of 6 m", "sides 4 m long")."""
+    return bool(_shapes(text)) or bool(re.search(rf"\b(?:legs?|sides?|edges?)\b[^,;:.]{{0,20}}?{_DIST}|{_DIST}[- ]"
+                                                 rf"(?:[a-z]+[- ])?(?:legs?|sides?|edges?|square|box|rectangle"
+                                                 rf"|triangle|zig|figure|pattern|loop|lap)", text))
+
+
+def _laps(text: str, side: float, one_shape: bool) -> int:
+    """How many times the text says to fly the shape with this side: "two 5 m squares", "three laps
+    of a 3 m square"; where it names ``one_shape``, also "twice round", "two laps of the square",
+    "repeat that square"; 1 where it does not say, or says that shapes share a side."""
+    if re.search(r"\bshar(?:e|es|ing)\b", text):
+        return 1
+    names = "|".join(_SHAPES) + "|rectangle"
+    size = re.escape(f"{side:g}")
+    counts = [int(m.group(1)) for m in re.finditer(rf"(?<![\d.])([2-4]) {size} m[- ](?:{names})e?s\b", text)]
+    counts += [int(m.group(1)) for m in re.finditer(
+        rf"(?<![\d.])([2-4]) laps? of (?:a |the )?{size} m[- ](?:{names})\b", text)]
+    if one_shape:
+        counts += [int(m.group(1)) for m in re.finditer(
+            rf"(?<![\d.])([2-4]) laps? of (?:a |the |that |this )?(?:{names})\b", text)]
+        # "square, 5 m, twice round", not "a square, then spin twice around"
+        counts += [int(m.group(1) or 2) for m in re.finditer(
+            rf"\b(?:{names})\b(?:(?!\b(?:then|and|turn|spin|rotat\w*|yaw|circl\w*|orbit)\b)[^.;]){{0,30}}?"
+            rf"\b(?:twice|([2-4]) times) (?:a)?round\b", text)]
+        counts += [2] * len(re.findall(rf"\brepeat (?:that|the|this) (?:{names})\b"
+                                       rf"|\b(?:fly|trace|do) (?:that|the|this|the same) (?:{names}) again\b", text))
+    return max(counts, default=1)
 
 
 _REPEAT = re.compile(r"\b(?:(?P<count>\d+)(?P<more> more)? times|(?P<word>twice|thrice)(?P<word_more> more)?)\b"

@@ -39,7 +39,10 @@ each only where the reading is unambiguous:
 * a closing heading: a text whose last clause only faces a heading ("..., and face north", "end up
   facing east", "a yaw of -90") and nothing reorders ends at that heading.
 * and where every clause of the instruction is read and every repetition's scope is certain: no more
-  moves than the instruction states, and an instruction made only of closed shapes ends where it
+  moves than the instruction states, no more turns than it states (a move that is not forward may
+  turn to it first, a shape that keeps no heading may face each leg, none where it keeps one: "an
+  octagon, holding heading" has no turn, and "a pentagon, left turns" no look aside at a corner),
+  and an instruction made only of closed shapes ends where it
   began, going round the stated way ("clockwise") when it says which; one shape is gone round once
   for each time it is stated (a pentagon whose corners turn 144 degrees is a star that goes round twice).
 
@@ -99,6 +102,14 @@ _HOW = re.compile(
     r"|(?:all )?at once|together|as (?:one|a single) (?:straight )?(?:move|diagonal|slide|motion)"
     r"|in a straight line|in one straight (?:move|slide|line)|one (?:straight )?(?:diagonal|slide)"
     r"|one after the other|in turn|in that order|metres throughout|m throughout|please)\b")
+# What says that the rover keeps its heading throughout.
+_HELD = re.compile(r"\b(?:without (?:any )?(?:turning|rotating|rotation)(?! (?:a)?round| back)"
+                   r"|no (?:turning|rotation|rotating|turns?)\b"
+                   r"|(?:keeping|holding|maintaining|keep|hold|maintain) (?:your |the |its )?(?:current )?(?:heading|nose"
+                   r"|orientation)|(?:heading|nose|orientation) (?:held|kept|fixed|unchanged|constant|steady))"
+                   r"(?! (?:pointed|pointing|facing|towards?|at|on|to)\b)")
+# Looking around at a stop: turns the text does not count.
+_LOOKING = re.compile(r"\b(?:look|looks|looking|scan|scans|scanning|pan|glance|survey|inspect|check)\b")
 # Anything that makes a text not say plainly what to drive: it is not read at all.
 _UNREADABLE = re.compile(
     r"\b(?:not|no|never|nor|instead|actually|correction|scratch|ignore|cancel|nevermind|rather|unless|if|except"
@@ -334,6 +345,7 @@ class _Shape:
     leg_word: str | None = None  # the body direction every side is driven in, where the text fixes one
     listed: bool = False  # its sides are clauses of their own ("3 east, 1.5 north, ...")
     first_leg: str | None = None  # the compass point one side goes along ("the first side goes east")
+    held: bool = False  # its sentence says to keep the heading
 
     @property
     def legs(self) -> int:
@@ -583,7 +595,7 @@ def _sentence_shape(sentence: str, steps: list[str]) -> _Shape | None:
     if turning and not _SHAPE_SIDEWAYS.search(related):
         leg_word = "back" if _SHAPE_BACKWARD.search(related) else "forward"
     return _Shape(sides, name, signs.pop() if len(signs) == 1 else 0, turning, leg_word,
-                  first_leg=firsts.pop() if len(firsts) == 1 else None)
+                  first_leg=firsts.pop() if len(firsts) == 1 else None, held=bool(_HELD.search(sentence)))
 
 
 def _compass_name(word: str) -> str:
@@ -1159,6 +1171,18 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
         if len(moving) > len(stated):
             findings.append(Finding("steps", f"the instruction states {len(stated)} move"
                                              f"{'s' if len(stated) != 1 else ''}, but the plan has {len(moving)}"))
+        # a stated turn or heading is one turn at most, a move that is not forward may turn to it and
+        # back, a shape may turn at each corner unless it keeps its heading, and a clause with a turn verb
+        # that states no turn of its own (read as a shape's way round, say) may still be one
+        allowed = (len(reading.turns) + len(reading.headings)
+                   + sum(2 * (not move.leg and move.word not in ("", "forward")) for move in reading.moves)
+                   + sum(_corner_turns(shape) * times for shape, times in reading.shapes)
+                   + sum(not (clause.turns or clause.headings) and bool(re.search(_TURN_VERB, clause.text))
+                         for clause in reading.clauses))
+        looking = _LOOKING.search(" ".join(clause.text for clause in reading.clauses))
+        if len(turning) > allowed and not looking:
+            findings.append(Finding("steps", f"the instruction asks for at most {allowed} turn"
+                                             f"{'s' if allowed != 1 else ''}, but the plan has {len(turning)}"))
         shaped = [s for s in stated if s.leg]
         if reading.shapes and len(shaped) == len(stated):
             gap = math.dist(poses[-1][:2], start[:2])
@@ -1181,6 +1205,15 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
                                                      f"{f' {times} times' if times > 1 else ''}, but the plan's "
                                                      f"path goes round {abs(rounds)} times (a star, or a lap too many)"))
     return findings
+
+
+def _corner_turns(shape: _Shape) -> int:
+    """The turns a lap of ``shape`` may take beyond its stated corner turns: the last corner's for a
+    turning shape (its stated turns count one fewer), none for one that keeps its heading, and one
+    per leg for one that may face each leg."""
+    if shape.turning:
+        return 1
+    return 0 if shape.held else shape.legs
 
 
 def _rounds(moves: list[_Motion]) -> int | None:

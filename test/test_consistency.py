@@ -21,6 +21,9 @@ def tasks(name):
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()] if path.is_file() else []
 
 
+_SQUARE_5 = "aw.fly_to([5, 0, -10])\naw.fly_to([5, 5, -10])\naw.fly_to([0, 5, -10])\naw.fly_to([0, 0, -10])"
+
+
 def plan_of(source):
     return dry_run(source, START)
 
@@ -154,6 +157,22 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
      "aw.fly_to([6, 0, -10])\naw.fly_to([6, 6, -10])\naw.fly_to([0, 6, -10])\naw.fly_to([0, 0, -10])", "shape"),
     ("Fly south 6 m, then east 6 m, then return to where you started.",
      "aw.fly_to([-6, 0, -10])\naw.fly_to([-6, 6, -10])\naw.fly_to([-6, 0, -10])", "return"),
+    ("Go forward 5 m and up 5 m together.", "aw.fly_to([5, 0, -10])\naw.fly_to([5, 0, -15])", "joint"),
+    ("Turn left 90 degrees, then fly forward 10 m and up 3 m simultaneously.",
+     "aw.set_yaw(270)\naw.fly_to([0, -10, -10])\naw.fly_to([0, -10, -13])", "joint"),
+    ("Fly 6 m east, then climb 3 m.", "aw.fly_to([0, 6, -13])", "joint"),  # two moves flown as one
+    ("Back 3 m, then left 3 m.", "aw.fly_to([-8, 0, -10])\naw.fly_to([-8, -3, -10])", "direction"),
+    ("Forward 5 m, then a 5 m sidestep right.", "aw.fly_to([5, 0, -10])\naw.fly_to([10, 0, -10])", "direction"),
+    ("Face east, then 30 degrees further clockwise.", "aw.set_yaw(90)\naw.fly_to([0, 30, -10])", "turn"),
+    ("Do a 180, then fly forward 6 m.", "aw.fly_to([6, 0, -10])", "turn"),
+    ("Fly a 5 m square twice round, heading held.", _SQUARE_5, "shape"),
+    ("Fly a 5 m square with heading held, climb 4 m, and repeat that square up there.",
+     _SQUARE_5 + "\naw.fly_to([0, 0, -14])", "shape"),
+    ("Square, side 5 m, heading held.", "aw.fly_to([5, 0, -10])\naw.fly_to([5, 5, -10])\naw.fly_to([0, 5, -10])",
+     "shape"),
+    ("Fly forward 12 m, turn right 90, forward 12 m, turn right 90, forward 12 m, turn right 90, forward 12 m, "
+     "to close the square.", "aw.fly_to([12, 0, -10])\naw.set_yaw(90)\naw.fly_to([12, 12, -10])\naw.set_yaw(180)\n"
+                             "aw.fly_to([0, 12, -10])\naw.set_yaw(270)", "distance"),
 ])
 def test_specific_faults_are_caught(instruction, program, kind):
     findings = check(instruction, plan_of(program))
@@ -191,6 +210,26 @@ def test_specific_faults_are_caught(instruction, program, kind):
     ("Go north 12 m and come home.", "aw.fly_to([12, 0, -10])\naw.fly_to([0, 0, -10])"),
     ("Fly a rectangle 10 m by 5 m, heading held.",
      "aw.fly_to([10, 0, -10])\naw.fly_to([10, 5, -10])\naw.fly_to([0, 5, -10])\naw.fly_to([0, 0, -10])"),
+    ("Go forward 5 m and up 5 m together.", "aw.fly_to([5, 0, -15])"),
+    ("Turn left 90 degrees, then fly forward 10 m and up 3 m simultaneously.",
+     "aw.set_yaw(270)\naw.fly_to([0, -10, -13])"),
+    ("Fly 6 m east, then climb 3 m.", "aw.fly_to([0, 6, -10])\naw.fly_to([0, 6, -13])"),
+    ("Back 3 m, then left 3 m.", "aw.fly_to([-3, 0, -10])\naw.fly_to([-3, -3, -10])"),
+    ("Do a 180, then fly forward 6 m.", "aw.set_yaw(180)\naw.fly_to([-6, 0, -10])"),
+    ("Fly a 5 m square twice round, heading held.", _SQUARE_5 + "\n" + _SQUARE_5),
+    # moves that may span two axes, and counts and words that are not laps, turns or moves
+    ("Fly 10 m north, descending 2 m as it goes.", "aw.fly_to([10, 0, -8])"),
+    ("Fly to 5 m north and 5 m east of here.", "aw.fly_to([5, 5, -10])"),
+    ("Fly a 5 m square, then three laps of a 3 m square.",
+     _SQUARE_5 + "\n" + "\n".join([_SQUARE_5.replace("5", "3")] * 3)),
+    ("Fly a 5 m square, then spin twice around on the spot.", _SQUARE_5 + "\naw.set_yaw(180)\naw.set_yaw(0)" * 2),
+    ("Drop 3 m, then go back up 3 m.", "aw.fly_to([0, 0, -7])\naw.fly_to([0, 0, -10])"),
+    ("Do a 90-second hover, then fly 5 m north.", "aw.fly_to([5, 0, -10])"),
+    ("Fly north over the square, 30 m, then climb 5 m.", "aw.fly_to([30, 0, -10])\naw.fly_to([30, 0, -15])"),
+    # two collinear legs flown as one move: the figure-8's middle
+    ("Two 5 m squares as a figure-8 through the start, heading held: north, east, south, west, then west, south, "
+     "east, north.", _SQUARE_5.replace("\naw.fly_to([0, 0, -10])", "") +
+     "\naw.fly_to([0, -5, -10])\naw.fly_to([-5, -5, -10])\naw.fly_to([-5, 0, -10])\naw.fly_to([0, 0, -10])"),
 ])
 def test_the_right_plan_has_no_finding(instruction, program):
     assert check(instruction, plan_of(program)) == []

@@ -145,6 +145,15 @@ CORRECT = [
     ("Drive straight to the point 2 m east and 2 m south of the start, then to the point 4 m east and 1.5 m "
      "north of the start.", "gv.move_to(2, -2)\ngv.move_to(4, 1.5)"),
     ("Drive to the point 3 m north-east of where you started.", "gv.move_to(2.1213, 2.1213)"),
+    ("Drive a 2 m triangle, turning left, and at each corner, before turning for the next side, look right 90 "
+     "and back.", "for i in range(3):\n    gv.move(2, 0)\n    gv.turn(-90)\n    gv.turn(90)\n    gv.turn(120)"),
+    ("Drive 2 m left.", "gv.turn(90)\ngv.move(2, 0)\ngv.turn(-90)"),  # turned to, and back
+    ("Drive a 2 m square without turning around.", "for i in range(4):\n    gv.move(2, 0)\n    gv.turn(90)"),
+    ("Drive a 2 m triangle, turning left at each corner, and stop at each corner to look around.",
+     "gv.move(2, 0)\ngv.turn(-90)\ngv.turn(180)\ngv.turn(-90)\ngv.turn(120)\n"
+     "for i in range(2):\n    gv.move(2, 0)\n    gv.turn(120)"),
+    ("Drive a 2 m square, turning left at each corner, and face north at the end.",
+     "for i in range(4):\n    gv.move(2, 0)\n    gv.turn(90)\ngv.turn_to(90)"),
 ]
 
 # Correct programs for instructions with parts the check leaves unread, on purpose: no finding, and
@@ -213,6 +222,10 @@ FAULTS = [
     ("Visit the points (1, 0), then (1, 1).", "gv.move_to(1, 1)\ngv.move_to(1, 0)", "waypoint"),  # out of order
     ("Drive 1 m forward, face north, drive 1 m forward and face west.",  # west on the way, not at the end
      "gv.move(1, 0)\ngv.turn_to(90)\ngv.move(1, 0)\ngv.turn_to(180)\ngv.turn_to(90)", "heading"),
+    ("Hexagon with 1 m sides, anticlockwise, heading held.",  # turns at the corners of a held heading
+     "for i in range(6):\n    gv.move(1, 0)\n    gv.turn(60)", "steps"),
+    ("Triangle, 2 m sides, left turns, nose leading.",  # a look aside and back that nobody asked for
+     "for i in range(3):\n    gv.move(2, 0)\n    gv.turn(90)\n    gv.turn(-90)\n    gv.turn(120)", "steps"),
 ]
 
 

@@ -421,6 +421,7 @@ class RoverSamplerConfig:
     # repeated shape makes; the defaults draw what was drawn before these were settings
     repeat_kinds: tuple[str, ...] = ("body", "body", "turn")
     lap_counts: tuple[int, ...] = (2,)
+    laps: float = 0.2  # the share of repeated groups that are laps of a shape or a course
     # from here on, each default draws nothing: a retrace of compass moves as well as body moves;
     # the share of sliding detours that weave past two obstacles; the share of turning polygons
     # that look aside and back at each corner
@@ -474,7 +475,7 @@ class RoverSampler:
         if kind == "course":
             return self.course()
         if kind == "repeat":
-            if rng.random() < 0.2:  # laps of a shape
+            if rng.random() < self.config.laps:
                 laps = self.config.lap_counts
                 return Repeat((self.shape() if rng.random() < 0.5 else self.course(laps=True),),
                               rng.choice(laps) if len(laps) > 1 else laps[0])
