@@ -328,7 +328,8 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                 findings.append(Finding("direction", f"the instruction says {d:g} m {word}, but no move in the plan "
                                                      f"goes {d:g} m {word} (moves: {lengths_flown()})"))
 
-    if not _ORDER_WORDS.search(text) and not _sized_shape(text) and not _CURVED.search(text):
+    shapes = _shapes(text)
+    if not _ORDER_WORDS.search(text) and not _sized_shape(text, shapes) and not _CURVED.search(text):
         # Outside shapes named with a size, which the text may state again leg by leg, each stated
         # distance is its own move.
         sizes = [x for said in steps for x in said.distances + said.bare]
@@ -368,7 +369,6 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                                               f"comes back over it (it ends {math.dist(poses[-1][:2], poses[0][:2]):.3g}"
                                               f" m away)"))
 
-    shapes = _shapes(text)
     names, sides = {shape for _, _, shape in shapes}, {side for side, _, _ in shapes}
     one_shape = len(names) == 1 and (len(sides) == 1 or names == {"rectangle"})
     for side, legs, shape in shapes:
@@ -576,9 +576,9 @@ def _shapes(text: str) -> list[tuple[float, int, str]]:
     return sorted(set(found))
 
 
-def _sized_shape(text: str) -> bool:
+def _sized_shape(text: str, shapes: list[tuple[float, int, str]]) -> bool:
     """Whether the text names a shape with a size ("a 5 m square", "legs of 6 m", "sides 4 m long")."""
-    return bool(_shapes(text)) or bool(re.search(rf"\b(?:legs?|sides?|edges?)\b[^,;:.]{{0,20}}?{_DIST}|{_DIST}[- ]"
+    return bool(shapes) or bool(re.search(rf"\b(?:legs?|sides?|edges?)\b[^,;:.]{{0,20}}?{_DIST}|{_DIST}[- ]"
                                                  rf"(?:[a-z]+[- ])?(?:legs?|sides?|edges?|square|box|rectangle"
                                                  rf"|triangle|zig|figure|pattern|loop|lap)", text))
 

@@ -39,12 +39,13 @@ each only where the reading is unambiguous:
 * a closing heading: a text whose last clause only faces a heading ("..., and face north", "end up
   facing east", "a yaw of -90") and nothing reorders ends at that heading.
 * and where every clause of the instruction is read and every repetition's scope is certain: no more
-  moves than the instruction states, no more turns than it states (a move that is not forward may
-  turn to it first, a shape that keeps no heading may face each leg, none where it keeps one: "an
-  octagon, holding heading" has no turn, and "a pentagon, left turns" no look aside at a corner),
-  and an instruction made only of closed shapes ends where it
-  began, going round the stated way ("clockwise") when it says which; one shape is gone round once
-  for each time it is stated (a pentagon whose corners turn 144 degrees is a star that goes round twice).
+  moves than the instruction states; where it says nothing of looking around, no more turns than it
+  states (a move that is not forward may turn to it and back, a shape that keeps no heading may
+  face each leg, one that keeps it turns at no corner: "an octagon, holding heading" has no turn,
+  and "a pentagon, left turns" no look aside at a corner); and an instruction made only of closed
+  shapes ends where it began, going round the stated way ("clockwise") when it says which; one shape
+  is gone round once for each time it is stated (a pentagon whose corners turn 144 degrees is a star
+  that goes round twice).
 
 It never claims more than it can see: a clause with a word it does not know states nothing (and turns
 the last two checks off), a text that corrects or negates itself ("no, make it 3 m", "not",
@@ -1179,8 +1180,7 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
                    + sum(_corner_turns(shape) * times for shape, times in reading.shapes)
                    + sum(not (clause.turns or clause.headings) and bool(re.search(_TURN_VERB, clause.text))
                          for clause in reading.clauses))
-        looking = _LOOKING.search(" ".join(clause.text for clause in reading.clauses))
-        if len(turning) > allowed and not looking:
+        if len(turning) > allowed and not _LOOKING.search(" ".join(clause.text for clause in reading.clauses)):
             findings.append(Finding("steps", f"the instruction asks for at most {allowed} turn"
                                              f"{'s' if allowed != 1 else ''}, but the plan has {len(turning)}"))
         shaped = [s for s in stated if s.leg]
