@@ -6,50 +6,65 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
   metres", "a four-metre box"), and a bare number right after a direction word ("forward eight");
 * relative turns: a turn verb with an angle ("turn right 90", "rotate 45 degrees", "yaw left
   four-five"), "turn around", "a quarter turn", "a half turn", "an eighth of a turn", "30 degrees
-  further clockwise", a step that is only "do a 180";
+  further clockwise", a step that is only "do a 180"; and the side of a step's one turn (right or
+  clockwise, left or anticlockwise), bar a half turn and a heading ("turn left onto 270");
 * slopes: "30 degrees below the horizontal", "an angle of 30 degrees from the horizontal axis";
 * absolute headings: "face east", "the nose points south-west", "heading 090", "bearing 300";
+  and facing back: "point your nose back toward where you came from", "face the way you came";
 * absolute heights: "climb to 15 m", "bring it down to 4 m", "level off at 20 m", "an altitude of
   6 m", "altitude to 12 m", "18 m altitude", "until you are 12 m up", and in the terse register
   "climb to 18";
 * shapes with a side: "a 5 m square", "a triangle with 7 m sides", "a hexagon with 6 m sides", "four
-  legs of 5 metres", "a 10 m by 5 m rectangle", and at a sentence's start "square, side 4 m" or
-  "square, 5 m, ..."; how often a shape of a side is flown ("two 5 m squares", "three laps of a 3 m
-  square") and, where the text names one shape, "twice round", "two laps of the square", "repeat
-  that square" (never where shapes share a side);
+  legs of 5 metres", "a 10 m by 5 m rectangle", "rectangle, 12 m long and 6 m wide", and at a
+  sentence's start "square, side 4 m" or "square, 5 m, ..."; how often a shape of a side is flown
+  ("two 5 m squares", "three laps of a 3 m square") and, where the text names one shape, "twice
+  round", "two laps of the square", "repeat that square" (never where shapes share a side); one
+  shape flown once "nose first" or "tail first";
 * joint moves: "forward 5 m and up 5 m together", "10 m forward and 3 m up simultaneously", "at
-  once", "in one go" tie the distances with a unit of their clause into one move;
+  once", "in one go" tie the distances of their clause into one move;
 * repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
 * the number of steps, in instructions that have no shape, repetition or return in them;
 * returns to the start: "return to the start point", "come home", "back to where you started";
 * directions of stated distances, in a step with one distance and one direction word ("8 m west",
   "climb 4 m", "strafe right 5 m", "a 5 m sidestep right", a bare "back 3 m") and nothing that bends
-  it (a shape, a slope, a turn, a diagonal).
+  it (a shape, a slope, a turn, a diagonal);
+* the order of clauses: "X before you Y", "before Y, X", "X after Y", "after Y, X", "X once you Y",
+  "Before that / Prior to both / Ahead of that, X", "after that X", "X, but first Y", "Y beforehand",
+  "having first Y", "finally X", "as the final step", "your closing move is", "start by", "your
+  opening move is", "First X. Next ..."; only where the text neither corrects itself ("no wait",
+  "actually"), flies steps together ("while", "at once"), repeats ("again", "each"), returns ("the
+  way you came", "back to"), names a shape nor a curve.
 
 It finds a statement accounted for when the plan has, respectively: a move whose length, horizontal
 length, or world or body component is that distance (a bare number may also be a turn); a turn of
-that size either way; a move at that slope; a pose at that heading or height (the start counts);
-as many moves of the side as the shape has legs, times its laps (where it is flown more than once,
-a move of two sides counts twice: a figure-8's middle); one move whose parts along distinct axes
-are the joint distances; as many moves or turns of that size as the count;
-a pose back over the start after the plan has left it; a move whose component along the stated
-direction is that distance (a compass point or up/down along the world axis; forward, backward,
-left, right along the body axis of the heading before the move, or along the world axis too where
-the sentence names the world frame).
+that size either way, and to the stated side where one is; a move at that slope; a pose at that
+heading or height (the start counts), and for facing back, a heading after some horizontal move
+back along it or toward the start; as many moves of the side's length as the shape has legs, times
+its laps (where it is flown more than once, a move of two sides counts twice: a figure-8's middle),
+nose first each at its leg's bearing, tail first at the reverse; one move whose parts along
+distinct axes are the joint distances; as many moves or turns of that size as the count; a pose
+back over the start after the plan has left it; a move whose component along the stated direction
+is that distance (a compass point or up/down along the world axis; forward, backward, left, right
+along the body axis of the heading before the move, or along the world axis too where the sentence
+names the world frame); for two ordered clauses, a move, turn, or arrival at a heading or height of
+the earlier clause no later than the last of the later one's (so a plan that flies the later clause
+first, and only then the earlier one, is a finding).
+
 Outside shapes named with a size, curves ("radius", "loop", "orbit", "arc") and reordered text
 ("before", "after", "first"), a distance stated twice needs two moves (or one of twice the length);
-without shapes, repetitions or returns, the plan has no more moves than stated distances and no more
-turns than stated turns. Where every distance is stated as a step's one distance along one direction
-word, in two steps or more, with no bare number, height, slope or number it cannot read, and no word
-says a move may span two axes (a joint phrase or any of ``_SPANNING``'s: a diagonal or a compass
-point between two, a slope or an angle, a curve, a shape, a return or a retrace, a place, point,
-height or altitude to go to, "while", "straight", "across", "smoothly"), each move is along one
-axis, world or body ("fly 6 m east, then climb 3 m" is two moves).
+without shapes, repetitions or returns, the plan has no more moves than stated distances (those a
+joint phrase ties counting as one) and no more turns than stated turns. Where every distance is
+stated as a step's one distance along one direction word, in two steps or more, with no bare
+number, height, slope or number it cannot read, and no word outside a return to the start says a
+move may span two axes (a joint phrase or any of ``_SPANNING``'s: a diagonal or a compass point
+between two, a slope or an angle, a curve, a shape, a retrace, a place, point, height or altitude
+to go to, "while", "straight", "across", "smoothly"), each move but a return to the start is along
+one axis, world or body ("fly 6 m east, then climb 3 m" is two moves).
 
 It never claims more than it can see. A number it cannot tie to a statement ("10 by 5 metres", "three
 climbs in all"), a repetition whose antecedent may be a shape ("fly the same box again"), or an
-instruction it cannot read gives no finding. It does not check order, and directions only where a
-step ties one distance to one direction word.
+instruction it cannot read gives no finding. It checks directions only where a step ties one distance
+to one direction word, and order only between clauses an order word ties together.
 """
 from __future__ import annotations
 
@@ -68,6 +83,7 @@ DISTANCE_TOLERANCE_FRACTION = 0.03
 TURN_TOLERANCE_DEG = 2.0
 SLOPE_TOLERANCE_DEG = 2.0
 HEADING_TOLERANCE_DEG = 3.0
+FACING_TOLERANCE_DEG = 5.0  # a leg flown nose first: its heading against the leg's bearing
 HEIGHT_TOLERANCE_M = 0.3
 HOME_TOLERANCE_M = 0.5  # the strict scoring rule's position tolerance
 
@@ -110,6 +126,7 @@ _HEADED = {"north": ("world", (1, 0, 0)), "south": ("world", (-1, 0, 0)), "east"
            **{word: ("body", (1, 0, 0)) for word in ("forward", "forwards", "ahead")},
            **{word: ("body", (-1, 0, 0)) for word in ("backward", "backwards")},
            "right": ("body", (0, 1, 0)), "left": ("body", (0, -1, 0))}
+_VERTICAL = {word for word, (_, axis) in _HEADED.items() if axis[2]}
 _HEADED_WORD = re.compile(r"\b(" + "|".join(sorted(_HEADED, key=len, reverse=True)) + r")\b")
 # Body words in a sentence that names the world frame may mean its axes ("backwards 8 m in the global frame").
 _WORLD_FRAME = re.compile(r"\b(?:world|global|compass|map|earth|absolute|fixed)\b")
@@ -120,6 +137,9 @@ _RETURN_HOME = re.compile(r"\b(?:return|returning|back|beeline|retrace\w*|come|g
                           r"(?:(?:the|your) start(?:ing)? (?:point|position|spot|location)\b|(?:the|your) start\b"
                           r"(?! (?:height|altitude|heading|level))|home\b|where you (?:started|began|took off)\b)")
 _SLANTED = re.compile(r"\b(?:horizon|horizontal|level|slope|angle|diagonal|plane|direction)\b")
+# A slope's words; a joint phrase may still make a diagonal ("as a single diagonal climb") or a leg
+# of a shape in a plane.
+_SLOPED = re.compile(r"\b(?:horizon|horizontal|level|slope|angle)\b")
 # Anything in a step that makes its distance something other than one axis of one move.
 _BENT = re.compile(r"[#]|\b(?:square|box|rectangle|triangle|shape|zig|lap|loop|orbit|circle|circuit|figure"
                    r"|diagonal|slope|angle|deg|plane|direction|top|bottom|upper|turn|rotate|yaw|face|facing|heading"
@@ -130,12 +150,13 @@ _BENT = re.compile(r"[#]|\b(?:square|box|rectangle|triangle|shape|zig|lap|loop|o
 _SHAPE_WORDS = re.compile(r"\b(?:square|box|rectangle|triangle|lap|pattern|loop|orbit|figure|circuit|"
                           r"shape|route|path|zig)")
 # Words that may name one move twice: "go down 2 m after you've flown east 7 m, and fly east 7 m ...".
-_ORDER_WORDS = re.compile(r"\b(?:before|after|first|finally|last|prior|once|ahead of|in between|until|then the)\b")
+_ORDER_WORDS = re.compile(r"\b(?:before|beforehand|after|first|finally|lastly|last|prior|once|ahead of|in between"
+                          r"|until|then the|start by|opening|closing)\b")
 # Words that announce moves or turns the text does not state one by one.
 _UNCOUNTED_WORDS = re.compile(
     r"\b(?:square|box|rectangle|triangle|shape|figure|zig|lap|pattern|loop|orbit|circuit|repeat|return"
     r"|retrac|revers|undo|start|began|begin|original|mirror|corner|leg|side|round)"
-    r"|\b(?:again|times|twice|thrice|more|came|same|home|each|every|all|pair|once|both|until|keep|in turn)\b"
+    r"|\b(?:again|times|twice|thrice|more|came|same|home|each|every|all|pair|(?<!at )once|both|until|keep|in turn)\b"
     r"|\bback\b(?!(?: up| off| away)? \d)")  # "back 5 m" is a move, "come back" a return
 # "forward 5 and up 5 together", "10 m forward and 3 m up simultaneously": the distances of one move.
 _JOINT = re.compile(r"\b(?:at once|at the same time|simultaneously|together"
@@ -154,13 +175,31 @@ _SPANNING = re.compile(r"\bat \d[\d.]* deg|\d deg(?:\s+[a-z]+)?\s+(?:climb|desce
                        r"|route|path|circuit|polygon|parallelogram|diamond|corner|leg|side)")
 # A curved path's radius or a loop's length is not a move of its own.
 _CURVED = re.compile(r"\b(?:radius|diameter|loop|orbit|circl\w*|semicircl\w*|arc|spiral|curve)")
+# "point your nose back toward where you came from", "face the way you came": a heading back along a move.
+_FACE_BACK = re.compile(r"\b(?:face|faces|facing|point|points|pointing|turn|turns|look|looks|nose)"
+                        r"(?:\s+(?:your|its|the|nose|camera|back|round|around|to|face|itself|yourself|drone|again|it))"
+                        r"{0,4}\s+(?:toward|towards|the direction|in the direction|the way|where|back)\b[^.;,]{0,20}?"
+                        r"\byou(?:'ve)? (?:came|come|arrived|flew|flown)\b")
+# A shape flown nose first or tail first; and words that give its legs another heading.
+_NOSE_FIRST = re.compile(r"\bnose[- ]first\b|\bnose (?:leading|forward along|along each|into the direction of travel"
+                         r"|pointing where)|\bfacing (?:the way you (?:travel|go|move|fly)|travel\b|the direction of "
+                         r"(?:travel|motion)|along each|where you(?:'re| are) going|forward along)")
+_TAIL_FIRST = re.compile(r"\btail[- ]first\b|\bfacing away from where you(?:'re| are) going\b")
+_OTHER_FACING = re.compile(r"\b(?:into|inward|inwards|outward|outwards|out of|centre|center|hold|held|holding|keep"
+                           r"|kept|fixed|without turning|constant|camera|perpendicular|sideways|throughout|reverse"
+                           r"|mirror|second|other|both|two|pair|again|once more|another|next|repeat|same|twice"
+                           r"|rotate|against|backward|backwards|middle|opposite|away from the|only"
+                           r"|(?:leg|side) (?:nose|tail)[- ]first)\b")  # "the first leg nose first"
+# The side a turn goes to: right and clockwise are positive yaw (NED), left and anticlockwise negative.
+_SIDE = re.compile(r"\b(right(?! (?:after|before|away|now|then|there|here)\b)|left|clockwise"
+                   r"|(?:anti|counter)[- ]?clockwise|cw|ccw)\b")
 _TURN_WORDS = re.compile(r"\b(?:turn|rotate|yaw|face|facing|faces|point|points|pointing|pan|swing|sweep|spin"
                          r"|heading|bearing|look|nose|orient)")
 
 
 @dataclass(frozen=True)
 class Finding:
-    kind: str  # distance, direction, return, turn, slope, heading, height, shape, joint, repetition, steps
+    kind: str  # distance, direction, return, turn, slope, heading, height, shape, joint, repetition, steps, order
     message: str
 
     def __str__(self) -> str:
@@ -230,6 +269,7 @@ class _Statements:
     directed: list[tuple[float, str]] = field(default_factory=list)  # (distance, direction word)
     unread_numbers: int = 0  # "three right": perhaps a move
     unread_angles: int = 0  # "then right 45 degrees": perhaps a turn
+    sided: list[tuple[float, int]] = field(default_factory=list)  # (turn, +1 right / -1 left) of a one-turn step
 
     def counted(self) -> list[tuple[str, float]]:
         """The sizes a repetition multiplies, each once."""
@@ -305,6 +345,12 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                 flown = ", ".join(f"{m.turn:.3g}" for m in turns) or "none"
                 findings.append(Finding("turn", f"the instruction says to turn {a:g} degrees, but the plan never "
                                                 f"turns by {abs(wrap_delta(a)):g} degrees (turns: {flown})"))
+        for a, side in said.sided:
+            if any(fits_turn(a, m) for m in turns) and not any(
+                    abs(wrap_delta(m.delta[3] - side * a)) <= TURN_TOLERANCE_DEG for m in turns):
+                findings.append(Finding("turn", f"the instruction says to turn {a:g} degrees "
+                                                f"{'right' if side > 0 else 'left'}, but the plan turns "
+                                                f"{abs(wrap_delta(a)):g} degrees only the other way"))
         for s in said.slopes:
             if not any(abs(m.slope - s) <= SLOPE_TOLERANCE_DEG for m in moves):
                 findings.append(Finding("slope", f"the instruction states a slope of {s:g} degrees, but no move "
@@ -333,8 +379,9 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
         # Outside shapes named with a size, which the text may state again leg by leg, each stated
         # distance is its own move.
         sizes = [x for said in steps for x in said.distances + said.bare]
+        named = [float(x) for x in re.findall(rf"\b(?:the|that|this|those|same) {_DIST}", text)]  # "the 10 m run"
         for d in sorted(set(sizes)):
-            stated = sum(_close(d, x) for x in sizes)
+            stated = sum(_close(d, x) for x in sizes) - sum(_close(d, x) for x in named)
             flown = sum(_parts(d, m) or 2 * _close(2 * d, m.lengths[0]) for m in moves) + \
                 sum(fits_turn(d, m) for m in turns)
             if 1 < stated > flown:
@@ -342,7 +389,8 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                                                     f"but the plan has {flown} move{'s' if flown != 1 else ''} "
                                                     f"of {d:g} m"))
 
-    for group in _joint_groups(text):
+    joint_groups = _joint_groups(text)
+    for group in joint_groups:
         if not any(_spans(group, m) for m in moves):
             findings.append(Finding("joint", f"the instruction states {' and '.join(f'{d:g} m' for d in group)} as "
                                              f"one move, but no move in the plan has those parts together "
@@ -353,15 +401,19 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
     plain = len(directed) >= 2 and all(len(said.directed) == len(said.distances) and not
                                        (said.bare or said.heights or said.slopes or said.unread_numbers)
                                        for said in steps)
-    if plain and not _JOINT.search(text) and not _SPANNING.search(text):
+    # A return to the start may be one move along two axes ("..., then return to where you started").
+    returns = bool(_RETURN_HOME.search(text))
+    if plain and not _JOINT.search(text) and not _SPANNING.search(_RETURN_HOME.sub(" ", text)):
         for m in moves:
-            if m.counted and _axes(m) > 1:
+            if m.counted and _axes(m) > 1 and not (returns and math.dist(m.after[:2], poses[0][:2]) <= HOME_TOLERANCE_M):
                 findings.append(Finding("joint", f"the plan flies a {m.lengths[0]:.3g} m move along {_axes(m)} "
                                                  f"axes at once, but the instruction states each move along one "
                                                  f"axis and nothing flown at once"))
                 break
 
-    if _RETURN_HOME.search(text):
+    findings += _face_back(text, motions, poses[0])
+
+    if returns:
         away = [math.dist(p[:2], poses[0][:2]) > HOME_TOLERANCE_M for p in poses]
         left = away.index(True) if any(away) else None
         if left is not None and all(away[left:]):
@@ -376,11 +428,28 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
         legs *= laps
         # where the shape is flown more than once, two collinear sides may be one move: a figure-8's
         # middle, where its squares' legs meet
-        flown = sum(1 if fits_move(side, m) else 2 * (laps > 1 and _close(2 * side, m.lengths[0])) for m in moves)
+        flown = sum(1 if any(_close(side, x) for x in m.lengths[:2]) else 2 * (laps > 1 and _close(2 * side, m.lengths[0]))
+                    for m in moves)  # a leg is a move of that length, not one with a part of it
         if flown < legs:
             findings.append(Finding("shape", f"the instruction asks for a {shape} with {side:g} m sides, but the "
                                              f"plan has {flown} move{'s' if flown != 1 else ''} of {side:g} m, "
                                              f"fewer than its {legs} sides of that length"))
+
+    # One shape, flown once, nose (or tail) first, and no distance stated but its sides and climbs or
+    # descents: each leg is flown at its bearing (or the reverse).
+    nose, tail = _NOSE_FIRST.search(text), _TAIL_FIRST.search(text)
+    side_moves = [m for m in moves if any(_close(side, m.lengths[1]) for side in sides)]
+    level = [d for said in steps for d in said.distances if d not in {x for x, word in said.directed if word in _VERTICAL}]
+    if len(names) == 1 and bool(nose) != bool(tail) and not _OTHER_FACING.search(text) \
+            and len(side_moves) == sum(n for _, n, _ in shapes) \
+            and all(any(_close(d, side) for side in sides) for d in level):
+        for m in side_moves:
+            travel = math.degrees(math.atan2(m.delta[1], m.delta[0]))
+            if abs(wrap_delta(m.before[3] - travel - (0.0 if nose else 180.0))) > FACING_TOLERANCE_DEG:
+                findings.append(Finding("heading", f"the instruction says to fly the {next(iter(names))} "
+                                                   f"{'nose' if nose else 'tail'} first, but the plan flies a leg "
+                                                   f"towards {travel % 360:.0f} degrees at heading {m.before[3]:.0f}"))
+                break
 
     for (kind, size), (times, phrase) in sorted(_repetitions(sentences).items()):
         flown = sum((kind != "turn" and fits_move(size, m)) or (kind != "move" and fits_turn(size, m))
@@ -391,30 +460,230 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                                                   f"least {times} {kind}s of that size, but the plan has {flown}"))
 
     if not _UNCOUNTED_WORDS.search(text) and not re.search(rf"\b\d+ {_NUM} m\b", text):
-        stated = sum(len(s.distances) + len(s.bare) + len(s.heights) + s.unread_numbers for s in steps)
+        stated = sum(len(s.distances) + len(s.bare) + len(s.heights) + s.unread_numbers for s in steps) - \
+            sum(len(group) - 1 for group in joint_groups)  # the distances of a joint phrase are one move
         counted = [m for m in moves if m.counted]
         if stated and len(counted) > stated:
-            findings.append(Finding("steps", f"the instruction states {stated} distance{'s' if stated > 1 else ''} "
-                                             f"and no repetition, but the plan has {len(counted)} moves"))
+            findings.append(Finding("steps", f"the instruction states {stated} move{'s' if stated > 1 else ''} "
+                                             f"and no repetition, but the plan has {len(counted)}"))
         # Each step asks for at most one turn per turn it states, or one if it only has a turn word.
         turn_words = sum(max(len(s.said.turns) + len(s.said.headings) + len(s.said.bare) + s.said.unread_angles,
                              len(_TURN_WORDS.findall(s.text)) > 0) for sentence in sentences for s in sentence)
         if len(turns) > turn_words:
             findings.append(Finding("steps", f"the instruction asks for at most {turn_words} turn"
                                              f"{'s' if turn_words != 1 else ''}, but the plan has {len(turns)}"))
+    return findings + _order_findings(text, motions)
+
+
+# The order check: the marks and words a sentence is cut at, kept to say how its clauses are ordered.
+_ORDER_JOINS = re.compile(r"([,;:()]|\bthen\b|\band\b|\bbut\b|\bthough\b|\bbefore\b(?! anything| all else| everything)"
+                          r"|\bafter\b|\bprior to\b"
+                          r"|\bahead of\b|\bonce\b(?= (?:you|you've|you're|it|it's|the drone)\b))")
+_LATER_JOINS = {"after", "once"}
+_EARLIER_JOINS = {"before", "prior to", "ahead of"}
+# "turn right 90, but only after flying 8 m south"; not "fly 5 m north, then after turning ... fly 3 m"
+_ATTACHED_JOINS = {",", "but"} | _LATER_JOINS | _EARLIER_JOINS
+# Where the text corrects itself, flies steps together, repeats or returns, or names a shape, the
+# order of its clauses is not the order of its moves in a way the check can follow.
+_UNORDERED = re.compile(r"\b(?:no wait|wait|scratch|actually|instead|correction|rather|i mean|sorry|make that"
+                        r"|change of plan|second thought|while|whilst|as you\b|meanwhile|same|again|repeat|times"
+                        r"|twice|thrice|each|every|return|retrac|revers|undo|came|home|start(?:ing)? point|back to"
+                        r"|where you|original)")
+_FILLER_CLAUSE = re.compile(r"(?:only|just|please|you (?:should|need to|must)"
+                            r"|(?:in (?:the )?)?(?:body|world)(?: frame)?(?: throughout)?|world[- ]referenced"
+                            r"|on the world grid)")
+# "before that", "after it", "prior to both", "after which": the clause next to it in the text.
+_ANAPHOR_LEAD = re.compile(r"(?:that|this|it|which|doing so|doing that|so|both(?: of (?:those|them|these))?"
+                           r"|all (?:of )?(?:that|this|those|these|the above)|any of (?:that|this))\b(?!')"
+                           r"(?!\s*(?:has|have|is|was|are|does|did|[a-z]+s|[a-z]+ed)\b)"  # "after it turns": a subject
+                           r"\s*:?\s*")
+# "before you climb 5 m", "after flying 8 m south", "once you are pointing west": a clause of its own.
+_SUBORDINATE = re.compile(r"(?:only\s+)?(?:you|you've|you're|it|it's|the drone|[a-z]+ing)\b")
+_OPENING = re.compile(r"(?:(?:and|but|so)\s+)?(?:to (?:start|begin)(?: with)?|start(?:ing)? (?:off )?(?:by|with)"
+                      r"|begin(?:ning)? (?:by|with)|before anything else|open (?:the sequence |up )?(?:with|by)"
+                      r"|(?:your|the) (?:opening|first) (?:move|step|action|thing)(?: to do| you do)? is)\b")
+_BEFORE_THE_REST = re.compile(r".*(?<!nose )(?<!tail )(?<!nose-)(?<!tail-)\b(?:first|beforehand)$|.*\bhaving first\b")
+_FIRST = re.compile(r"(?:(?:and|but|so)\s+)?(?:first(?:ly)?(?! (?:leg|side|move|lane|corner|one|square|box|time|point"
+                    r"|row|step|panel))|first of all)\b|" + _OPENING.pattern + "|" + _BEFORE_THE_REST.pattern)
+_CLOSING = re.compile(r"(?:(?:and|but|so)\s+)?(?:end (?:by|with)|finish (?:by|with)|as (?:your|the) (?:last|final"
+                      r"|closing) (?:move|step|action|thing)|(?:your|the) (?:last|final|closing) (?:move|step|action"
+                      r"|thing)(?: to do| you do)? is)\b"
+                      r"|.*\b(?:as (?:your|the)|is (?:your|the)) (?:last|final|closing) (?:move|step|action)$")
+# "Finally, ...", "to finish, ...": after what was said before it (a closing position, above: after the rest)
+_LAST = re.compile(r"(?:(?:and|but|so)\s+)?(?:finally|lastly|last of all|at the (?:very )?end(?! of)"
+                   r"|to (?:finish|end|wrap up|close)(?! up| of))\b|" + _CLOSING.pattern)
+# A mark that is a clause of its own ("Finally, go up 4 m") is about the next clause.
+_MARK_ALONE = re.compile(r"(?:and |but |so )?(?:first(?:ly)?|first of all|finally|lastly|last of all|before anything else"
+                         r"|at the (?:very )?end|as (?:your|the) (?:last|final|closing) (?:move|step|action|thing)"
+                         r"|to (?:start|begin|finish|end|wrap up|close)(?: with)?)")
+# "ending at heading 270, first fly south 8 m": a state to be in, not a step in the order
+_STATE_CLAUSE = re.compile(r"(?:ending|finishing|starting|beginning|keeping|holding|facing|pointing|staying)\b")
+
+
+@dataclass(frozen=True)
+class _Clause:
+    text: str
+    joins: frozenset[str]  # what comes between it and the clause before it in its sentence
+    sentence: int
+    opens: bool  # the first clause of its sentence
+    world: bool  # its sentence names the world frame
+    said: _Statements
+
+
+def _order_findings(text: str, motions: list[_Motion]) -> list[Finding]:
+    """Where the text orders two clauses with an order word and the plan flies the later one's
+    moves or turns all before the earlier one's."""
+    if _UNORDERED.search(text) or _JOINT.search(text) or _SHAPE_WORDS.search(text) or _CURVED.search(text):
+        return []
+    clauses = _clauses(text)
+    findings = []
+    for earlier, later in _ordered_pairs(clauses):
+        done, then = _flown_at(earlier, motions), _flown_at(later, motions)
+        if done and then and min(done) > max(then):
+            findings.append(Finding("order", f"the instruction puts '{earlier.text}' before '{later.text}', but "
+                                             f"the plan flies it after"))
     return findings
 
 
+def _clauses(text: str) -> list[_Clause]:
+    clauses = []
+    for number, sentence in enumerate(_sentences(text)):
+        world, joins, opens = bool(_WORLD_FRAME.search(sentence)), set(), True
+        for index, part in enumerate(_ORDER_JOINS.split(sentence)):
+            part = part.strip()
+            if not part:
+                continue
+            if index % 2:  # a join the split kept
+                joins.add(part)
+            elif _FILLER_CLAUSE.fullmatch(part):
+                continue  # "turn right 90, but only after ...": the joins carry on to the next clause
+            else:
+                clauses.append(_Clause(part, frozenset(joins), number, opens, world, _read_step(part)))
+                joins, opens = set(), False
+    return clauses
+
+
+def _ordered_pairs(clauses: list[_Clause]) -> list[tuple[_Clause, _Clause]]:
+    """(earlier, later) for each pair of clauses an order word puts in order."""
+    pairs = []
+    for i, clause in enumerate(clauses):
+        previous = clauses[i - 1] if i > 0 else None
+        following = clauses[i + 1] if i + 1 < len(clauses) else None
+        later = bool(clause.joins & _LATER_JOINS)
+        if not later and not clause.joins & _EARLIER_JOINS:
+            continue
+        lead = _ANAPHOR_LEAD.match(clause.text)
+        if lead and previous is not None:
+            rest = clause.text[lead.end():]
+            if rest:  # "and after that rotate right 60 deg"
+                event = _Clause(rest, clause.joins, clause.sentence, clause.opens, clause.world, _read_step(rest))
+            elif following is not None and following.joins <= {",", ":"}:  # "Before doing so, fly forward 6 m"
+                event = following
+            else:
+                continue
+            pairs.append((previous, event) if later else (event, previous))
+        elif _SUBORDINATE.match(clause.text):
+            fronted = following is not None and not following.opens and following.joins == {","} and \
+                (clause.opens or bool(clause.joins - _LATER_JOINS - _EARLIER_JOINS))
+            if fronted:  # "After moving back 4 m, drop 3 m"
+                pairs.append((clause, following) if later else (following, clause))
+            elif previous is not None and not clause.opens and clause.joins <= _ATTACHED_JOINS \
+                    and _statements(clause.said) == 1:  # "fly forward 10 m after you descend 2 m"
+                pairs.append((clause, previous) if later else (previous, clause))
+    lasts = [i for i, clause in enumerate(clauses) if _LAST.match(clause.text)]
+    if len(lasts) == 1:  # "finally": after what came before; "your closing move is": also what its sentence does not add
+        i = lasts[0]
+        step = _marked_step(clauses, i)
+        closing = bool(_CLOSING.match(clauses[i].text))
+        pairs += [(clause, step) for j, clause in enumerate(clauses) if clause is not step and j != i
+                  and not _STATE_CLAUSE.match(clause.text)
+                  and (j < i or closing and (clause.sentence != step.sentence or clause.joins & {"but", "though"}))]
+    firsts = [i for i, clause in enumerate(clauses) if _FIRST.match(clause.text)]
+    if len(firsts) == 1:
+        i = firsts[0]
+        step = _marked_step(clauses, i)
+        others = [clause for j, clause in enumerate(clauses) if clause is not step and j != i
+                  and not _STATE_CLAUSE.match(clause.text)]
+        if _OPENING.match(clauses[i].text) or not any(_statements(clause.said) for clause in clauses[:i]) and \
+                not any(clause.joins & _EARLIER_JOINS for clause in clauses):
+            # "Start by yawing 60 deg", "First face south. Next, 7 m ahead.": before the rest
+            pairs += [(step, clause) for clause in others]
+        elif step.joins & {"but", "though"} or _BEFORE_THE_REST.match(step.text):
+            # "fly 10 m north, but first climb 3 m", "Climb 6 m. First, though, fly 3 m south."
+            earlier = [clause for clause in others if clause.sentence == step.sentence and clauses.index(clause) < i]
+            pairs += [(step, clause) for clause in earlier or
+                      [clause for clause in others if clause.sentence == step.sentence - 1]]
+    return pairs
+
+
+def _statements(said: _Statements) -> int:
+    return len(said.distances) + len(said.bare) + len(said.turns) + len(said.headings) + len(said.heights)
+
+
+def _marked_step(clauses: list[_Clause], i: int) -> _Clause:
+    """The clause an order mark is about: its own, or the next where the mark is a clause alone ("Finally, go up")."""
+    return clauses[i + 1] if _MARK_ALONE.fullmatch(clauses[i].text) and i + 1 < len(clauses) else clauses[i]
+
+
+def _flown_at(clause: _Clause, motions: list[_Motion]) -> set[int]:
+    """The indices of the motions that fly what the clause states (-1: the start is at its heading or height)."""
+    said, found = clause.said, set()
+    undirected = list(said.distances)
+    for d, _ in said.directed:
+        undirected.remove(d)
+    for i, m in enumerate(motions):
+        if m.moves and (any(_close(d, x) for d, word in said.directed for x in m.along(word, clause.world))
+                        or any(_close(d, x) for d in undirected + said.bare for x in m.lengths)):
+            found.add(i)
+        if m.turn > TURN_EPSILON_DEG and any(abs(m.turn - abs(wrap_delta(a))) <= TURN_TOLERANCE_DEG
+                                            for a in said.turns + said.bare):
+            found.add(i)
+    states = [lambda p, h=h: abs(wrap_delta(p[3] - h)) <= HEADING_TOLERANCE_DEG for h in said.headings]
+    states += [lambda p, h=h: abs(GROUND_Z_M - p[2] - h) <= HEIGHT_TOLERANCE_M for h in said.heights]
+    for holds in states:  # a heading or height is reached where a motion comes to it
+        reached = {i for i, m in enumerate(motions) if holds(m.after) and not holds(m.before)}
+        if reached and holds(motions[0].before):
+            reached.add(-1)
+        found |= reached  # none where the plan never leaves it: then it holds before and after anything
+    return found
+
+
+def _face_back(text: str, motions: list, start: Pose) -> list[Finding]:
+    """A finding where the text says to face back the way it came and the plan never does, after
+    some horizontal move, face back along it or toward the start (in either profile's frame: yaw is
+    the bearing atan2(dy, dx) of the move (dx, dy))."""
+    match = _FACE_BACK.search(text)
+    if not match or not re.search(rf"{_NUM}", text[:match.start()]) or _faces_back(motions, start):
+        return []  # "turn around to face the way you came, then fly 10 m": no move came before it
+    return [Finding("heading", "the instruction says to face back the way it came, but the plan never faces back "
+                               "along a move it has made, nor toward the start")]
+
+
+def _faces_back(motions: list, start: Pose) -> bool:
+    for k, m in enumerate(motions):
+        dx, dy = m.delta[:2]
+        if math.hypot(dx, dy) <= MOVE_EPSILON_M:
+            continue
+        bearings = [math.degrees(math.atan2(-dy, -dx))]
+        if math.dist(m.after[:2], start[:2]) > MOVE_EPSILON_M:
+            bearings.append(math.degrees(math.atan2(start[1] - m.after[1], start[0] - m.after[0])))
+        if any(abs(wrap_delta(later.after[3] - b)) <= HEADING_TOLERANCE_DEG for later in motions[k:] for b in bearings):
+            return True
+    return False
+
+
 def _joint_groups(text: str) -> list[list[float]]:
-    """The distances with a unit that each joint phrase ties into one move: those of the clause it is
-    in (up to a comma, a semicolon, a colon, "then", "before" or "after"), when there are two or three."""
+    """The distances that each joint phrase ties into one move: those of the clause it is in (up to a
+    comma, a semicolon, a colon, "then", "before" or "after"), when there are two or three."""
     groups = []
     for sentence in _sentences(text):
-        if _SLANTED.search(sentence):
-            continue
+        if _SLOPED.search(sentence):
+            continue  # "15 m west at 20 deg above the horizontal": a slope's distances are not its axes
         for clause in re.split(r"[,;:]|\b(?:then|after|before)\b", sentence):
-            if _JOINT.search(clause):
-                distances = _read_step(clause).distances
+            if _JOINT.search(clause) and not re.search(r"\bdeg\b", clause):
+                said = _read_step(clause)
+                # "forward 5 and up 5 together": bare numbers after direction words, where nothing turns
+                distances = said.distances + ([] if _TURN_WORDS.search(clause) else said.bare)
                 if 2 <= len(distances) <= 3:
                     groups.append(distances)
     return groups
@@ -534,6 +803,11 @@ def _read_step(step: str) -> _Statements:
     said.turns += [180.0] * len(re.findall(r"\bturn(?:ing|s)? (?:a)?round\b|\bhalf turn\b", s))
     said.turns += [90.0] * len(re.findall(r"\bquarter turn\b", s))
     said.turns += [45.0] * len(re.findall(r"\beighth of a turn\b", s))
+    sides = {1 if side in ("right", "clockwise", "cw") else -1 for side in _SIDE.findall(step)}
+    # a turn of 180 or more may go either way round (set_yaw takes the short way)
+    if len(said.turns) == 1 and len(sides) == 1 and said.turns[0] < 180 - TURN_TOLERANCE_DEG \
+            and not re.search(rf"\b(?:onto|to)\s+{_NUM}", step):  # "turn left onto 270" names a heading
+        said.sided.append((said.turns[0], sides.pop()))
     distances = re.findall(_DIST, s)
     headed = _HEADED_WORD.findall(s)
     if len(distances) == 1 and len(headed) == 1 and not _BENT.search(s):
@@ -567,11 +841,12 @@ def _shapes(text: str) -> list[tuple[float, int, str]]:
         found.append((float(match.group(2) or match.group(4)), _SHAPES[shape], shape))
     for match in re.finditer(rf"\b(\d+) (?:legs|sides) of {_DIST}", text):
         found.append((float(match.group(2)), int(match.group(1)), "path"))
-    # "a 10 m by 5 m rectangle", "rectangle 20 m by 10 m", "a rectangle with 9 m and 4 m sides"
+    # "a 10 m by 5 m rectangle", "rectangle 20 m by 10 m", "a rectangle with 9 m and 4 m sides",
+    # "rectangle, 12 m long and 6 m wide"
     for match in re.finditer(rf"(?<![\d.])({_NUM})(?: m)? (?:by|x) {_DIST}[- ]rectangle"
-                             rf"|\brectangle,?\s+(?:of\s+|with\s+)?({_NUM})(?: m)? (?:by|x|and) {_DIST}", text):
-        a, b = (float(match.group(1)), float(match.group(2))) if match.group(1) else \
-            (float(match.group(3)), float(match.group(4)))
+                             rf"|\brectangle,?\s+(?:of\s+|with\s+)?({_NUM})(?: m)? (?:by|x|and) {_DIST}"
+                             rf"|\brectangle,?\s+{_DIST} long,? (?:and|by) {_DIST} wide", text):
+        a, b = (float(x) for x in match.groups() if x is not None)
         found += [(a, 4, "rectangle")] if a == b else [(a, 2, "rectangle"), (b, 2, "rectangle")]
     return sorted(set(found))
 

@@ -36,6 +36,8 @@ each only where the reading is unambiguous:
   are places given from the start ("the point 2 m east and 1 m south of the start"; "... of it" is not
   read); the plan's path passes within 0.3 m of each, in the order given unless the text reorders its
   steps or allows any order. A change of length ("each leg 0.5 m longer") states no move.
+* facing back: "face back the way you came" needs, after some move, a heading back along it or
+  toward the start (``consistency._face_back``);
 * a closing heading: a text whose last clause only faces a heading ("..., and face north", "end up
   facing east", "a yaw of -90") and nothing reorders ends at that heading.
 * and where every clause of the instruction is read and every repetition's scope is certain: no more
@@ -61,7 +63,8 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Iterable
 
-from .consistency import _COMPASS, _DIST, _NUM, _POINT, Finding, _normalize, _sentences, _shapes, _steps, summary
+from .consistency import (_COMPASS, _DIST, _NUM, _POINT, Finding, _face_back, _normalize, _sentences, _shapes, _steps,
+                          summary)
 from .contract import MOVE_EPSILON_M, TURN_EPSILON_DEG, transition, wrap_delta
 
 __all__ = ["Finding", "Reading", "check", "check_actions", "read", "summary"]
@@ -446,7 +449,9 @@ def check_actions(instruction: str, actions: Iterable[Iterable[float]],
 def _check(instruction: str, motions: list[_Motion], start: Pose) -> list[Finding]:
     try:
         reading = _read_once(instruction)
-        return _findings(reading, motions, start) if reading is not None else []
+        if reading is None:
+            return []
+        return _findings(reading, motions, start) + _face_back(_normalize(instruction), motions, start)
     except (ArithmeticError, ValueError, KeyError, IndexError, TypeError, RecursionError):
         return []  # what it cannot compute, it cannot read
 

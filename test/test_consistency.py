@@ -22,6 +22,11 @@ def tasks(name):
 
 
 _SQUARE_5 = "aw.fly_to([5, 0, -10])\naw.fly_to([5, 5, -10])\naw.fly_to([0, 5, -10])\naw.fly_to([0, 0, -10])"
+# the same square clockwise from north, facing each leg, and facing away from each leg
+_NOSE_FIRST_SQUARE_5 = "aw.fly_to([5, 0, -10])\naw.set_yaw(90)\naw.fly_to([5, 5, -10])\naw.set_yaw(180)\n" \
+                       "aw.fly_to([0, 5, -10])\naw.set_yaw(270)\naw.fly_to([0, 0, -10])"
+_TAIL_FIRST_SQUARE_5 = "aw.set_yaw(180)\naw.fly_to([5, 0, -10])\naw.set_yaw(270)\naw.fly_to([5, 5, -10])\n" \
+                       "aw.set_yaw(0)\naw.fly_to([0, 5, -10])\naw.set_yaw(90)\naw.fly_to([0, 0, -10])"
 
 
 def plan_of(source):
@@ -64,7 +69,8 @@ def _world(steps):
 
 def planted_faults(actions):
     """(kind, faulty actions): each step dropped, each doubled, each move's length scaled, each
-    horizontal move reversed or flown along the other axis, and each immediately repeated block of
+    horizontal move reversed or flown along the other axis, each turn to the other side (bar a half
+    turn), and each immediately repeated block of
     steps (compared in the body frame) flown once instead of twice."""
     for i, action in enumerate(actions):
         yield "dropped step", actions[:i] + actions[i + 1:]
@@ -76,6 +82,8 @@ def planted_faults(actions):
             dx, dy, dz, dyaw = action
             for wrong in ([-dx, -dy, dz, dyaw], [dy, dx, dz, dyaw]):
                 yield "wrong direction", actions[:i] + [wrong] + actions[i + 1:]
+        if 1.0 < abs(action[3]) < 179.0:
+            yield "wrong turn side", actions[:i] + [action[:3] + [-action[3]]] + actions[i + 1:]
     steps, seen = _body(actions), set()
     for period in range(1, len(steps) // 2 + 1):
         for first in range(len(steps) - 2 * period + 1):
@@ -108,17 +116,41 @@ def catch_rates():
 
 
 # Floors a little under the rates measured when each rule was written (all suites, dev suite included):
-# dropped step 40%, doubled step 23%, wrong distance 42%, missing repetition 29%, wrong direction 24%.
+# dropped step 40%, doubled step 23%, wrong distance 42%, missing repetition 29%, wrong direction 24%,
+# wrong turn side 30%.
 # Squares and other shapes, whose legs repeat the same size, hide most faults: the basic suites' one- and
 # two-step tasks show the check's reach without them.
 @pytest.mark.parametrize("kind, floor", [("dropped step", 0.35), ("doubled step", 0.20), ("wrong distance", 0.38),
-                                         ("missing repetition", 0.25), ("wrong direction", 0.20)])
+                                         ("missing repetition", 0.25), ("wrong direction", 0.20),
+                                         ("wrong turn side", 0.25)])
 def test_planted_faults_are_caught(catch_rates, kind, floor):
     hits, total = catch_rates[kind]
     per_suite = {name: catch_rates.get((name, kind)) for name in SUITES if (name, kind) in catch_rates}
     print(f"{kind}: {hits}/{total} = {hits / total:.0%}; " +
           ", ".join(f"{name} {h}/{n}" for name, (h, n) in per_suite.items()))
     assert hits / total >= floor
+
+
+def test_swapped_steps_in_ordered_instructions_are_caught():
+    """Two neighbouring steps of a reference swapped, on the tasks whose text reorders its steps ("before
+    that", "after you", "finally"): 43 of 88 caught when the order check was written. The rest are
+    swaps other findings catch (a body move flown before the turn it follows) or that it cannot tie to
+    one clause ("the first move, which is north 10 m")."""
+    caught = planted = 0
+    for name in ("dev", "operator_dev"):
+        for task in tasks(name):
+            if "-order-" not in task["id"]:
+                continue
+            actions = task["expected"]
+            for i in range(len(actions) - 1):
+                swapped = actions[:i] + [actions[i + 1], actions[i]] + actions[i + 2:]
+                if not _same(swapped, actions):
+                    planted += 1
+                    caught += any(f.kind == "order" for f in check_actions(task["instruction"], swapped))
+    if not planted:
+        pytest.skip("no ordered tasks")
+    print(f"swapped steps: {caught}/{planted}")
+    assert caught / planted >= 0.4
 
 
 @pytest.mark.parametrize("name", ["basic", "basic_real_world"])
@@ -173,6 +205,30 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
     ("Fly forward 12 m, turn right 90, forward 12 m, turn right 90, forward 12 m, turn right 90, forward 12 m, "
      "to close the square.", "aw.fly_to([12, 0, -10])\naw.set_yaw(90)\naw.fly_to([12, 12, -10])\naw.set_yaw(180)\n"
                              "aw.fly_to([0, 12, -10])\naw.set_yaw(270)", "distance"),
+    # the order of clauses
+    ("Fly 7 m east, though climb 2 m beforehand.", "aw.fly_to([0, 7, -10])\naw.fly_to([0, 7, -12])", "order"),
+    ("Descend 4 m. Before that, turn right 90 degrees.", "aw.fly_to([0, 0, -6])\naw.set_yaw(90)", "order"),
+    ("Fly forward 6 m after you climb 3 m.", "aw.fly_to([6, 0, -10])\naw.fly_to([6, 0, -13])", "order"),
+    ("Turn left 45 degrees once you have flown north 6 m.", "aw.set_yaw(315)\naw.fly_to([6, 0, -10])", "order"),
+    ("Fly 5 m south, but first turn to face west.", "aw.fly_to([-5, 0, -10])\naw.set_yaw(270)", "order"),
+    ("As your final move, climb 2 m; before that, fly 8 m south.",
+     "aw.fly_to([0, 0, -12])\naw.fly_to([-8, 0, -12])", "order"),
+    ("Start by turning right 90 degrees. Fly 4 m east after that.", "aw.fly_to([0, 4, -10])\naw.set_yaw(90)",
+     "order"),
+    ("Climb 3 m. Before doing so, fly 4 m west. Prior to both, turn around.",
+     "aw.set_yaw(180)\naw.fly_to([0, 0, -13])\naw.fly_to([0, -4, -13])", "order"),
+    # a joint phrase's distances are one move; a turn's side; facing back; a return after one-axis moves
+    ("Go forward 4 and up 4 together.", "aw.fly_to([4, 0, -14])\naw.fly_to([4, 0, -18])", "steps"),
+    ("Back up 3 m and go down 3 m at once.", "aw.fly_to([-3, 0, -7])\naw.fly_to([-3, 0, -4])", "steps"),
+    ("Turn left 60 degrees.", "aw.set_yaw(60)", "turn"),
+    ("Fly 6 m east, then face back the way you came.", "aw.fly_to([0, 6, -10])\naw.set_yaw(180)", "heading"),
+    ("Fly 5 m north and 5 m east, then return to the start.", "aw.fly_to([5, 5, -10])\naw.fly_to([0, 0, -10])",
+     "joint"),
+    # legs: a move of the side's length, flown nose or tail first where the text says so
+    ("Fly a rectangle, 10 m long and 4 m wide, heading held.",
+     "aw.fly_to([10, 0, -10])\naw.fly_to([10, 10, -10])\naw.fly_to([0, 10, -10])\naw.fly_to([0, 0, -10])", "shape"),
+    ("Fly a 5 m square nose first, clockwise from north.", _SQUARE_5, "heading"),
+    ("Fly a 5 m square tail first, clockwise from north.", _NOSE_FIRST_SQUARE_5, "heading"),
 ])
 def test_specific_faults_are_caught(instruction, program, kind):
     findings = check(instruction, plan_of(program))
@@ -230,6 +286,51 @@ def test_specific_faults_are_caught(instruction, program, kind):
     ("Two 5 m squares as a figure-8 through the start, heading held: north, east, south, west, then west, south, "
      "east, north.", _SQUARE_5.replace("\naw.fly_to([0, 0, -10])", "") +
      "\naw.fly_to([0, -5, -10])\naw.fly_to([-5, -5, -10])\naw.fly_to([-5, 0, -10])\naw.fly_to([0, 0, -10])"),
+    # ordered clauses flown in their order, and order words that say less than they seem to
+    ("Fly 7 m east, though climb 2 m beforehand.", "aw.fly_to([0, 0, -12])\naw.fly_to([0, 7, -12])"),
+    ("Descend 4 m. Before that, turn right 90 degrees.", "aw.set_yaw(90)\naw.fly_to([0, 0, -6])"),
+    ("Fly forward 6 m after you climb 3 m.", "aw.fly_to([0, 0, -13])\naw.fly_to([6, 0, -13])"),
+    ("Climb 3 m. Before doing so, fly 4 m west. Prior to both, turn around.",
+     "aw.set_yaw(180)\naw.fly_to([0, -4, -10])\naw.fly_to([0, -4, -13])"),
+    ("Fly east 5 m; finally face north.", "aw.fly_to([0, 5, -10])"),  # it already faces north
+    ("After flying 6 m south, first slide 3 m left, then climb 2 m.",  # "first" after the "after"
+     "aw.fly_to([-6, 0, -10])\naw.fly_to([-6, -3, -10])\naw.fly_to([-6, -3, -12])"),
+    ("Ending at heading 270, first fly south 8 m and then east 8 m.",
+     "aw.fly_to([-8, 0, -10])\naw.fly_to([-8, 8, -10])\naw.set_yaw(270)"),
+    ("Right 3 m, then forward 5 m; actually, do the forward move first.",  # it corrects itself
+     "aw.fly_to([5, 0, -10])\naw.fly_to([5, 3, -10])"),
+    ("Go forward 4 and up 4 together.", "aw.fly_to([4, 0, -14])"),
+    ("Turn left 60 degrees.", "aw.set_yaw(300)"),
+    ("Turn left onto 270.", "aw.set_yaw(270)"),  # a heading, not a turn of 270 to the left
+    ("Fly 6 m east, then face back the way you came.", "aw.fly_to([0, 6, -10])\naw.set_yaw(270)"),
+    ("Fly 5 m north and 5 m east, then return to the start.",
+     "aw.fly_to([5, 0, -10])\naw.fly_to([5, 5, -10])\naw.fly_to([0, 0, -10])"),
+    ("Fly a rectangle, 10 m long and 4 m wide, heading held.",
+     "aw.fly_to([10, 0, -10])\naw.fly_to([10, 4, -10])\naw.fly_to([0, 4, -10])\naw.fly_to([0, 0, -10])"),
+    ("Fly a 5 m square nose first, clockwise from north.", _NOSE_FIRST_SQUARE_5),
+    ("Fly a 5 m square tail first, clockwise from north.", _TAIL_FIRST_SQUARE_5),
+    ("Fly a 5 m square nose first, then a 5 m square with the heading held.",  # two facing rules
+     _NOSE_FIRST_SQUARE_5 + "\n" + _SQUARE_5),
+    # a review's false alarms: "nose first" is not "do this first", "it" may be the drone, a clause
+    # after "then after" holds the main one, "the way you came" needs a move before it, sides spelt apart
+    ("Climb 3 m, then fly 8 m north nose first.", "aw.fly_to([0, 0, -13])\naw.fly_to([8, 0, -13])"),
+    ("Turn left 90 degrees and then back up 4 m tail first.", "aw.set_yaw(270)\naw.fly_to([0, 4, -10])"),
+    ("Fly 5 m north, then after turning right 90 degrees fly 3 m forward.",
+     "aw.fly_to([5, 0, -10])\naw.set_yaw(90)\naw.fly_to([5, 3, -10])"),
+    ("Climb 2 m and after you reach the new height fly 6 m north.", "aw.fly_to([0, 0, -12])\naw.fly_to([6, 0, -12])"),
+    ("Fly forward 6 m after it turns left 45 degrees.", "aw.set_yaw(315)\naw.move(6, 0, 0)"),
+    ("Descend 3 m once it's flown 8 m north.", "aw.fly_to([8, 0, -10])\naw.fly_to([8, 0, -7])"),
+    ("Fly 8 m east, then face north while flying back the way you came.",
+     "aw.fly_to([0, 8, -10])\naw.fly_to([0, 0, -10])"),
+    ("Turn around to face the way you came, then fly 10 m forward.", "aw.set_yaw(180)\naw.move(10, 0, 0)"),
+    ("Turn 90 degrees counter clockwise.", "aw.set_yaw(270)"),
+    ("Turn right 90 degrees, to end up facing east. Then fly 5 m forward.",
+     "aw.set_yaw(90)\naw.fly_to([0, 5, -10])"),
+    ("Fly 10 m north. At the end of the 10 m run, turn right 90 degrees. Then fly 5 m forward.",
+     "aw.fly_to([10, 0, -10])\naw.set_yaw(90)\naw.fly_to([10, 5, -10])"),
+    ("Fly 6 m east. Finally, descend 4 m. Hold there until told otherwise, then fly 2 m back.",
+     "aw.fly_to([0, 6, -10])\naw.fly_to([0, 6, -6])\naw.move(-2, 0, 0)"),
+    ("Fly a 5 m square clockwise from north, flying the first leg nose first.", _SQUARE_5),
 ])
 def test_the_right_plan_has_no_finding(instruction, program):
     assert check(instruction, plan_of(program)) == []

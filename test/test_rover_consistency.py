@@ -28,6 +28,8 @@ def suite_tasks(name):
 
 # Correct programs for rover instructions in varied operator speech, written apart from the suites.
 CORRECT = [
+    ("Drive 2 m north, then face back the way you came.", "gv.move_to(0, 2)\ngv.turn_to(-90)"),
+    ("Turn around to face the way you came, then drive 2 m forward.", "gv.turn(180)\ngv.move(2, 0)"),
     ("Drive 2 m forward.", "gv.move(2, 0)"),
     ("Strafe left one metre.", "gv.move(0, 1)"),
     ("Turn right 90 degrees.", "gv.turn(-90)"),
@@ -175,6 +177,7 @@ def test_a_correct_program_has_no_finding(instruction, program):
 
 # (instruction, faulty program, the finding kind it must give)
 FAULTS = [
+    ("Drive 2 m north, then face back the way you came.", "gv.move_to(0, 2)\ngv.turn_to(0)", "heading"),
     ("Drive 2 m forward.", "gv.move(3, 0)", "distance"),
     ("Drive 2 m forward.", "gv.move(-2, 0)", "direction"),
     ("Strafe left one metre.", "gv.move(0, -1)", "direction"),  # left and right swapped
