@@ -18,8 +18,8 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
   legs of 5 metres", "a 10 m by 5 m rectangle", "rectangle, 12 m long and 6 m wide", and at a
   sentence's start "square, side 4 m" or "square, 5 m, ..."; how often a shape of a side is flown
   ("two 5 m squares", "three laps of a 3 m square") and, where the text names one shape, "twice
-  round", "two laps of the square", "repeat that square" (never where shapes share a side); one
-  shape flown once "nose first" or "tail first";
+  round", "two laps of the square", "repeat that square", "fly it again" (never where shapes share
+  a side); one shape flown once "nose first" or "tail first";
 * joint moves: "forward 5 m and up 5 m together", "10 m forward and 3 m up simultaneously", "at
   once", "in one go" tie the distances of their clause into one move;
 * repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
@@ -51,7 +51,8 @@ the earlier clause no later than the last of the later one's (so a plan that fli
 first, and only then the earlier one, is a finding).
 
 Outside shapes named with a size, curves ("radius", "loop", "orbit", "arc") and reordered text
-("before", "after", "first"), a distance stated twice needs two moves (or one of twice the length);
+("before", "after", "first"), a distance stated twice needs two moves (or one of twice the length),
+and a turn stated twice two turns of that size;
 without shapes, repetitions or returns, the plan has no more moves than stated distances (those a
 joint phrase ties counting as one) and no more turns than stated turns. Where every distance is
 stated as a step's one distance along one direction word, in two steps or more, with no bare
@@ -366,7 +367,7 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
 
     for sentence in sentences:
         words = " ".join(step.text for step in sentence)
-        if _SLANTED.search(words):
+        if _SLANTED.search(words.replace("vertical plane", "")):
             continue  # "climb 20 degrees above horizontal while flying 15 m west": the 15 m is not along west
         world_frame_named = bool(_WORLD_FRAME.search(words))
         for d, word in (directed for step in sentence for directed in step.said.directed):
@@ -388,6 +389,13 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                 findings.append(Finding("distance", f"the instruction states a distance of {d:g} {stated} times, "
                                                     f"but the plan has {flown} move{'s' if flown != 1 else ''} "
                                                     f"of {d:g} m"))
+        angles = [a for said in steps for a in said.turns]  # and a turn stated several times, as many turns
+        for a in sorted(set(angles)):
+            stated = sum(abs(a - x) <= TURN_TOLERANCE_DEG for x in angles)
+            flown = sum(fits_turn(a, m) for m in turns)
+            if 1 < stated > flown:
+                findings.append(Finding("turn", f"the instruction states a turn of {a:g} degrees {stated} times, "
+                                                f"but the plan has {flown} turn{'s' if flown != 1 else ''} of that size"))
 
     joint_groups = _joint_groups(text)
     for group in joint_groups:
@@ -877,7 +885,8 @@ def _laps(text: str, side: float, one_shape: bool) -> int:
             rf"\b(?:{names})\b(?:(?!\b(?:then|and|turn|spin|rotat\w*|yaw|circl\w*|orbit)\b)[^.;]){{0,30}}?"
             rf"\b(?:twice|([2-4]) times) (?:a)?round\b", text)]
         counts += [2] * len(re.findall(rf"\brepeat (?:that|the|this) (?:{names})\b"
-                                       rf"|\b(?:fly|trace|do) (?:that|the|this|the same) (?:{names}) again\b", text))
+                                       rf"|\b(?:fly|trace|do) (?:that|the|this|the same) (?:{names}) again\b"
+                                       rf"|\b(?:fly|trace) it (?:again|once more)\b", text))
     return max(counts, default=1)
 
 

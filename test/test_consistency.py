@@ -229,6 +229,12 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
      "aw.fly_to([10, 0, -10])\naw.fly_to([10, 10, -10])\naw.fly_to([0, 10, -10])\naw.fly_to([0, 0, -10])", "shape"),
     ("Fly a 5 m square nose first, clockwise from north.", _SQUARE_5, "heading"),
     ("Fly a 5 m square tail first, clockwise from north.", _NOSE_FIRST_SQUARE_5, "heading"),
+    ("Turn right 90, fly 5 m forward, turn right 90, fly 5 m forward.",
+     "aw.set_yaw(90)\naw.fly_to([0, 5, -10])\naw.fly_to([0, 10, -10])", "turn"),
+    ("Fly a 5 m square with the heading held, then climb 3 m and fly it again.",
+     _SQUARE_5 + "\naw.fly_to([0, 0, -13])", "shape"),
+    ("Fly a 4 m by 2 m rectangle in the vertical plane: 2 m up, 4 m forward, 2 m down, 4 m back.",
+     "aw.fly_to([0, 0, -14])\naw.fly_to([2, 0, -14])\naw.fly_to([2, 0, -10])\naw.fly_to([0, 0, -10])", "direction"),
 ])
 def test_specific_faults_are_caught(instruction, program, kind):
     findings = check(instruction, plan_of(program))
@@ -331,6 +337,12 @@ def test_specific_faults_are_caught(instruction, program, kind):
     ("Fly 6 m east. Finally, descend 4 m. Hold there until told otherwise, then fly 2 m back.",
      "aw.fly_to([0, 6, -10])\naw.fly_to([0, 6, -6])\naw.move(-2, 0, 0)"),
     ("Fly a 5 m square clockwise from north, flying the first leg nose first.", _SQUARE_5),
+    ("Turn right 90, fly 5 m forward, turn right 90, fly 5 m forward.",
+     "aw.set_yaw(90)\naw.fly_to([0, 5, -10])\naw.set_yaw(180)\naw.fly_to([-5, 5, -10])"),
+    ("Fly a 5 m square with the heading held, then climb 3 m and fly it again.",
+     _SQUARE_5 + "\naw.fly_to([0, 0, -13])\n" + _SQUARE_5.replace("-10", "-13")),
+    ("Fly a 4 m by 2 m rectangle in the vertical plane: 2 m up, 4 m forward, 2 m down, 4 m back.",
+     "aw.fly_to([0, 0, -12])\naw.fly_to([4, 0, -12])\naw.fly_to([4, 0, -10])\naw.fly_to([0, 0, -10])"),
 ])
 def test_the_right_plan_has_no_finding(instruction, program):
     assert check(instruction, plan_of(program)) == []
