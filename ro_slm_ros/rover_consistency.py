@@ -40,7 +40,10 @@ each only where the reading is unambiguous:
   toward the start (``consistency._face_back``);
 * a closing heading: a text whose last clause only faces a heading ("..., and face north", "end up
   facing east", "a yaw of -90") and nothing reorders ends at that heading.
-* and where every clause of the instruction is read and every repetition's scope is certain: no more
+* and where every clause of the instruction is read and every repetition's scope is certain: where
+  every stated move is along one axis (a body direction or one of the four compass points), no
+  shape or waypoint is named and nothing says to drive two at once ("at the same time",
+  "diagonally", "straight", "while"), no plan move along two axes but a return to the start; no more
   moves than the instruction states; where it says nothing of looking around, no more turns than it
   states (a move that is not forward may turn to it and back, a shape that keeps no heading may
   face each leg, one that keeps it turns at no corner: "an octagon, holding heading" has no turn,
@@ -63,8 +66,8 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Iterable
 
-from .consistency import (_COMPASS, _DIST, _NUM, _POINT, Finding, _face_back, _normalize, _sentences, _shapes, _steps,
-                          summary)
+from .consistency import (_COMPASS, _DIST, _JOINT, _NUM, _POINT, Finding, _face_back, _normalize, _sentences, _shapes,
+                          _steps, summary)
 from .contract import MOVE_EPSILON_M, TURN_EPSILON_DEG, transition, wrap_delta
 
 __all__ = ["Finding", "Reading", "check", "check_actions", "read", "summary"]
@@ -76,6 +79,7 @@ DISTANCE_TOLERANCE_FRACTION = 0.01
 TURN_TOLERANCE_DEG = 2.0
 HEADING_TOLERANCE_DEG = 2.0
 HOME_TOLERANCE_M = 0.3
+AXIS_TOLERANCE_M = 0.1  # a move's part along a second axis that makes it a diagonal
 SEARCH_BUDGET = 20000  # assignment steps before the distance check gives up (and says nothing)
 # A bare number after a direction word: metres up to this, degrees from MIN_BARE_TURN_DEG.
 MAX_BARE_DISTANCE_M = 8.0
@@ -177,6 +181,11 @@ _SLIDE = re.compile(r"\b(?:strafe|strafes|strafing|slide|slides|sliding|sidestep
 _FORWARD_VERB = re.compile(r"\b(?:drive|drives|driving|go|goes|going|move|moves|moving|roll|rolls|rolling|travel"
                            r"|travels|proceed|continue|advance|advances|creep|creeps|inch|inches|trundle|carry on"
                            r"|keep going|push on)\b")
+
+# A stated move along one axis; and what may let one move span two without a joint phrase.
+_AXES = {"forward", "back", "left", "right", "north", "south", "east", "west"}
+_SPANNING = re.compile(r"\b(?:diagonal\w*|straight|direct\w*|beeline|while|whilst|smooth\w*|curve|arc|circle|point"
+                       r"|position|place|spot|corner|across|slant\w*|single|combined)\b")
 
 # shapes
 _SHAPE_NAMES = ("square", "box", "rectangle", "triangle", "pentagon", "hexagon", "octagon")
@@ -393,6 +402,7 @@ class Reading:
     ordered: bool = True  # nothing reorders the text ("before", "first")
     final_heading: tuple[float, str] | None = None  # the heading the last clause faces, and nothing after it
     complete: bool = False  # every clause read, every repetition's scope certain
+    text: str = ""  # the instruction as read (``_rover_normalize``)
     clauses: list[_Clause] = field(default_factory=list)
 
 
@@ -489,7 +499,8 @@ def read(instruction: str) -> Reading | None:
         clauses += own
     if not clauses:
         return None
-    reading = Reading(clauses=clauses, waypoints=waypoints, ordered=not (_ORDER.search(text) or _ANY_ORDER.search(text)))
+    reading = Reading(clauses=clauses, waypoints=waypoints, ordered=not (_ORDER.search(text) or _ANY_ORDER.search(text)),
+                      text=text)
     last = clauses[-1]
     if reading.ordered and last.read and len(last.headings) == 1 and not (last.states or last.returns):
         reading.final_heading = last.headings[0]
@@ -1173,6 +1184,18 @@ def _findings(reading: Reading, motions: list[_Motion], start: Pose) -> list[Fin
                 findings.append(Finding("return", f"the instruction says to come back to the start, but the plan "
                                                   f"never comes back over it (it ends {gap:.3g} m away)"))
     # what a complete reading can say
+    if reading.complete and len(stated) >= 2 and not reading.shapes and not reading.waypoints \
+            and all(s.word in _AXES and not s.leg for s in stated) \
+            and not _JOINT.search(reading.text) and not _SPANNING.search(reading.text):
+        # every stated move along one axis and nothing driven at once: no plan move along two, bar a
+        # return to the start ("go north 3 m and east 3 m, then go home" is two moves and a return)
+        for i in moving:
+            m = motions[i]
+            if min(map(abs, m.body())) > AXIS_TOLERANCE_M and min(map(abs, m.delta[:2])) > AXIS_TOLERANCE_M and not (
+                    reading.returns and math.dist(m.after[:2], start[:2]) <= HOME_TOLERANCE_M):
+                findings.append(Finding("joint", f"the plan drives a {m.length:.3g} m move along two axes at once, "
+                                                 f"but the instruction states each move along one axis"))
+                break
     if reading.complete and not reading.returns:
         if len(moving) > len(stated):
             findings.append(Finding("steps", f"the instruction states {len(stated)} move"

@@ -30,6 +30,8 @@ def suite_tasks(name):
 CORRECT = [
     ("Drive 2 m north, then face back the way you came.", "gv.move_to(0, 2)\ngv.turn_to(-90)"),
     ("Turn around to face the way you came, then drive 2 m forward.", "gv.turn(180)\ngv.move(2, 0)"),
+    ("Go north 3 m and east 3 m, then come home.", "gv.move_to(0, 3)\ngv.move_to(3, 3)\ngv.move_to(0, 0)"),
+    ("Drive 2 m forward and 1 m left at the same time.", "gv.move(2, 1)"),
     ("Drive 2 m forward.", "gv.move(2, 0)"),
     ("Strafe left one metre.", "gv.move(0, 1)"),
     ("Turn right 90 degrees.", "gv.turn(-90)"),
@@ -178,6 +180,7 @@ def test_a_correct_program_has_no_finding(instruction, program):
 # (instruction, faulty program, the finding kind it must give)
 FAULTS = [
     ("Drive 2 m north, then face back the way you came.", "gv.move_to(0, 2)\ngv.turn_to(0)", "heading"),
+    ("Go north 3 m and east 3 m, then come home.", "gv.move_to(3, 3)\ngv.move_to(0, 0)", "joint"),
     ("Drive 2 m forward.", "gv.move(3, 0)", "distance"),
     ("Drive 2 m forward.", "gv.move(-2, 0)", "direction"),
     ("Strafe left one metre.", "gv.move(0, -1)", "direction"),  # left and right swapped
