@@ -323,31 +323,25 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
     turns = [m for m in motions if m.turn > TURN_EPSILON_DEG]
     findings: list[Finding] = []
 
-    def fits_move(d: float, m: _Motion) -> bool:
-        return any(_close(d, length) for length in m.lengths)
-
-    def fits_turn(angle: float, m: _Motion) -> bool:
-        return abs(m.turn - abs(wrap_delta(angle))) <= TURN_TOLERANCE_DEG
-
     def lengths_flown() -> str:
         return ", ".join(f"{math.hypot(*m.delta[:3]):.3g} m" for m in moves) or "none"
 
     for said in steps:
         for d in said.distances:
-            if not any(fits_move(d, m) for m in moves):
+            if not any(_fits_move(d, m) for m in moves):
                 findings.append(Finding("distance", f"the instruction states {d:g} m, but no move in the plan is "
                                                     f"{d:g} m long or has a {d:g} m part (moves: {lengths_flown()})"))
         for b in said.bare:
-            if not any(fits_move(b, m) for m in moves) and not any(fits_turn(b, m) for m in turns):
+            if not any(_fits_move(b, m) for m in moves) and not any(_fits_turn(b, m) for m in turns):
                 findings.append(Finding("distance", f"the instruction states {b:g} (no unit), but the plan has "
                                                     f"no move of {b:g} m and no turn of {b:g} degrees"))
         for a in said.turns:
-            if abs(wrap_delta(a)) > TURN_EPSILON_DEG and not any(fits_turn(a, m) for m in turns):
+            if abs(wrap_delta(a)) > TURN_EPSILON_DEG and not any(_fits_turn(a, m) for m in turns):
                 flown = ", ".join(f"{m.turn:.3g}" for m in turns) or "none"
                 findings.append(Finding("turn", f"the instruction says to turn {a:g} degrees, but the plan never "
                                                 f"turns by {abs(wrap_delta(a)):g} degrees (turns: {flown})"))
         for a, side in said.sided:
-            if any(fits_turn(a, m) for m in turns) and not any(
+            if any(_fits_turn(a, m) for m in turns) and not any(
                     abs(wrap_delta(m.delta[3] - side * a)) <= TURN_TOLERANCE_DEG for m in turns):
                 findings.append(Finding("turn", f"the instruction says to turn {a:g} degrees "
                                                 f"{'right' if side > 0 else 'left'}, but the plan turns "
@@ -357,11 +351,11 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                 findings.append(Finding("slope", f"the instruction states a slope of {s:g} degrees, but no move "
                                                  f"in the plan climbs or descends at {s:g} degrees"))
         for h in said.headings:
-            if not any(abs(wrap_delta(p[3] - h)) <= HEADING_TOLERANCE_DEG for p in poses):
+            if not any(_at_heading(p, h) for p in poses):
                 findings.append(Finding("heading", f"the instruction names heading {h:g} degrees, but the plan "
                                                    f"never faces it (it ends at {poses[-1][3]:.0f} degrees)"))
         for h in said.heights:
-            if not any(abs(GROUND_Z_M - p[2] - h) <= HEIGHT_TOLERANCE_M for p in poses):
+            if not any(_at_height(p, h) for p in poses):
                 findings.append(Finding("height", f"the instruction says to be {h:g} m above home, but the plan "
                                                   f"never is (it ends at {GROUND_Z_M - poses[-1][2]:.3g} m)"))
 
@@ -384,7 +378,7 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
         for d in sorted(set(sizes)):
             stated = sum(_close(d, x) for x in sizes) - sum(_close(d, x) for x in named)
             flown = sum(_parts(d, m) or 2 * _close(2 * d, m.lengths[0]) for m in moves) + \
-                sum(fits_turn(d, m) for m in turns)
+                sum(_fits_turn(d, m) for m in turns)
             if 1 < stated > flown:
                 findings.append(Finding("distance", f"the instruction states a distance of {d:g} {stated} times, "
                                                     f"but the plan has {flown} move{'s' if flown != 1 else ''} "
@@ -392,7 +386,7 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
         angles = [a for said in steps for a in said.turns]  # and a turn stated several times, as many turns
         for a in sorted(set(angles)):
             stated = sum(abs(a - x) <= TURN_TOLERANCE_DEG for x in angles)
-            flown = sum(fits_turn(a, m) for m in turns)
+            flown = sum(_fits_turn(a, m) for m in turns)
             if 1 < stated > flown:
                 findings.append(Finding("turn", f"the instruction states a turn of {a:g} degrees {stated} times, "
                                                 f"but the plan has {flown} turn{'s' if flown != 1 else ''} of that size"))
@@ -460,7 +454,7 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                 break
 
     for (kind, size), (times, phrase) in sorted(_repetitions(sentences).items()):
-        flown = sum((kind != "turn" and fits_move(size, m)) or (kind != "move" and fits_turn(size, m))
+        flown = sum((kind != "turn" and _fits_move(size, m)) or (kind != "move" and _fits_turn(size, m))
                     for m in motions)
         if flown < times:
             unit = {"move": " m", "turn": " degrees", "move or turn": ""}[kind]
@@ -641,13 +635,12 @@ def _flown_at(clause: _Clause, motions: list[_Motion]) -> set[int]:
         undirected.remove(d)
     for i, m in enumerate(motions):
         if m.moves and (any(_close(d, x) for d, word in said.directed for x in m.along(word, clause.world))
-                        or any(_close(d, x) for d in undirected + said.bare for x in m.lengths)):
+                        or any(_fits_move(d, m) for d in undirected + said.bare)):
             found.add(i)
-        if m.turn > TURN_EPSILON_DEG and any(abs(m.turn - abs(wrap_delta(a))) <= TURN_TOLERANCE_DEG
-                                            for a in said.turns + said.bare):
+        if m.turn > TURN_EPSILON_DEG and any(_fits_turn(a, m) for a in said.turns + said.bare):
             found.add(i)
-    states = [lambda p, h=h: abs(wrap_delta(p[3] - h)) <= HEADING_TOLERANCE_DEG for h in said.headings]
-    states += [lambda p, h=h: abs(GROUND_Z_M - p[2] - h) <= HEIGHT_TOLERANCE_M for h in said.heights]
+    states = [lambda p, h=h: _at_heading(p, h) for h in said.headings]
+    states += [lambda p, h=h: _at_height(p, h) for h in said.heights]
     for holds in states:  # a heading or height is reached where a motion comes to it
         reached = {i for i, m in enumerate(motions) if holds(m.after) and not holds(m.before)}
         if reached and holds(motions[0].before):
@@ -675,7 +668,7 @@ def _faces_back(motions: list, start: Pose) -> bool:
         bearings = [math.degrees(math.atan2(-dy, -dx))]
         if math.dist(m.after[:2], start[:2]) > MOVE_EPSILON_M:
             bearings.append(math.degrees(math.atan2(start[1] - m.after[1], start[0] - m.after[0])))
-        if any(abs(wrap_delta(later.after[3] - b)) <= HEADING_TOLERANCE_DEG for later in motions[k:] for b in bearings):
+        if any(_at_heading(later.after, b) for later in motions[k:] for b in bearings):
             return True
     return False
 
@@ -719,6 +712,23 @@ def _parts(d: float, m: _Motion) -> int:
     world, body = m.axes
     return max(sum(_close(d, x) for x in world), sum(_close(d, x) for x in body), int(_close(d, length)),
                int(_close(d, horizontal)))
+
+
+def _fits_move(d: float, m: _Motion) -> bool:
+    """A move whose length, horizontal length, or world or body component is ``d``."""
+    return any(_close(d, length) for length in m.lengths)
+
+
+def _fits_turn(angle: float, m: _Motion) -> bool:
+    return abs(m.turn - abs(wrap_delta(angle))) <= TURN_TOLERANCE_DEG
+
+
+def _at_heading(pose: Pose, heading: float) -> bool:
+    return abs(wrap_delta(pose[3] - heading)) <= HEADING_TOLERANCE_DEG
+
+
+def _at_height(pose: Pose, height: float) -> bool:
+    return abs(GROUND_Z_M - pose[2] - height) <= HEIGHT_TOLERANCE_M
 
 
 def _close(stated: float, flown: float) -> bool:
