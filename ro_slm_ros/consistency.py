@@ -19,7 +19,10 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
   sentence's start "square, side 4 m" or "square, 5 m, ..."; how often a shape of a side is flown
   ("two 5 m squares", "three laps of a 3 m square") and, where the text names one shape, "twice
   round", "two laps of the square", "repeat that square", "fly it again" (never where shapes share
-  a side); one shape flown once "nose first" or "tail first";
+  a side); one shape flown once "nose first" or "tail first"; the legs of squares of one side in
+  world terms, as a list of compass legs ("north, east, south, west", eight for two squares,
+  "north-east-south-west") or a first leg and a way round ("clockwise from north", "starting east
+  and turning left", "first leg south, anticlockwise");
 * joint moves: "forward 5 m and up 5 m together", "10 m forward and 3 m up simultaneously", "at
   once", "in one go" tie the distances of their clause into one move;
 * repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
@@ -41,7 +44,9 @@ that size either way, and to the stated side where one is; a move at that slope;
 heading or height (the start counts), and for facing back, a heading after some horizontal move
 back along it or toward the start; as many moves of the side's length as the shape has legs, times
 its laps (where it is flown more than once, a move of two sides counts twice: a figure-8's middle),
-nose first each at its leg's bearing, tail first at the reverse; one move whose parts along
+nose first each at its leg's bearing, tail first at the reverse; each square's legs whose
+bearings it reads, a side long at those bearings, in the text's order with other moves allowed
+between them (two collinear legs in a row may be one move); one move whose parts along
 distinct axes are the joint distances; as many moves or turns of that size as the count; a pose
 back over the start after the plan has left it; a move whose component along the stated direction
 is that distance (a compass point or up/down along the world axis; forward, backward, left, right
@@ -115,6 +120,39 @@ _NOT_A_HEIGHT = r"(?!\s*(?:/|per\b|below\b|more\b|higher\b|lower\b))"
 _TURN_VERB = r"\b(?:turn|turns|turning|rotate|rotates|rotating|yaw|yaws|yawing|pan|swing|sweep|spin)\b"
 _DIRECTION = (r"\b(?:forward|forwards|ahead|back|backward|backwards|up|down|left|right|north|south|east|"
               r"west|climb|rise|descend|drop|advance|sink|lower)")
+# A square's course: a list of compass legs, or a first leg and a way round.
+_COMPASS_CHAIN = re.compile(r"\b(?:north|south|east|west)(?:-(?:north|south|east|west))*\b")
+_LEG_LIST_GAP = re.compile(r"[\s,()]*(?:(?:legs?|sides?|first|and|then)[\s,()]*)*")
+_NOT_LEGS = re.compile(r"\b(?:face|facing|faces|look|looking|pointing|turn|turning|rotate|yaw|toward|towards"
+                       r"|corners?|camera|aim|aiming|pan|panning|film|filming|photograph\w*)\b|\bpoint (?:the|your|it)\b")
+# A list of compass points that names things ("the north, east, south and west faces") or moves of
+# another length ("nudge 1 m north, east, south and west").
+_NOT_LEGS_AFTER = re.compile(rf"\s*(?:{_DIST}|\d|each\b|(?:faces?|sides?|walls?|corners?|windows?|ends?|edges?"
+                             rf"|fences?|facades?|points?)\b)")
+_DISTANCE_BEFORE = re.compile(rf"{_DIST}\s*(?:to the |due )?$")
+_BEARING_NAME = {bearing: name for name, bearing in _COMPASS.items()}
+_LEG_POINT = (r"(north-east|north-west|south-east|south-west|(?:north|south|east|west)(?!-))(?:wards?)?\b"
+              r"(?![- ](?:side|fence|wall|line|axis|edge|corner|end)|\s*\d| of\b)")
+_FIRST_LEG = re.compile(
+    rf"\b(?:clockwise|counter[- ]?clockwise|anti[- ]?clockwise|ccw|cw) (?:(?:starting|beginning) )?from (?:the )?{_LEG_POINT}"
+    rf"|\b(?:first|opening|start|starting|initial) (?:leg|side)(?: (?:goes|going|runs|running|heading|is|pointing))?"
+    rf"(?: (?:to(?:wards)?|due))?(?: the)? {_LEG_POINT}"
+    rf"|\b(?:beginning|starting) with (?:a|the) (?:leg|side) (?:to(?:wards)? |going )?(?:the )?{_LEG_POINT}"
+    rf"|\bstart(?:s|ing)?(?: off)?(?: by (?:heading|going|flying))?(?: (?:to(?:wards)?|due))?(?: the)? {_LEG_POINT}"
+    rf"|\b{_LEG_POINT}(?: (?:leg|side))?[- ]first\b"
+    rf"|\btravell?ing {_LEG_POINT}")
+_SQUARE_SENSE = re.compile(r"\b(counter[- ]?clockwise|anti[- ]?clockwise|ccw|clockwise|cw)\b"
+                           r"|\bturn(?:s|ing)? (?:to the )?(left|right)\b(?!\s*(?:\d|to\b|onto\b|by\b|and face))"
+                           r"|\b(left|right)(?:[- ]hand)? turns?\b")
+# A square's side in words ``_shapes`` does not read: "8 m legs", "11 m a side", "sides of 7 m", "box, 6 m".
+_SQUARE_SIDE = re.compile(rf"{_DIST} (?:sides?|legs?|a side|on a side|per side|each side)\b"
+                          rf"|\b(?:sides?|legs?) (?:of |are |each |measuring )?{_DIST}"
+                          rf"|\b(?:square|box)(?: (?:one|two|a|b|1|2))?[,:] {_DIST}")
+_SQUARE_WORD = re.compile(r"\b(?:square|box)(?:e?s)?\b")
+_OTHER_SHAPE = re.compile(r"\b(?:rectangle|triangle|pentagon|hexagon|octagon|polygon|zig-?zag|circle|diamond|star)s?\b"
+                          r"|\b\d+-sided\b")
+# Text that may fly its squares out of the order it names them in.
+_COURSE_REORDERED = re.compile(r"\b(?:before|beforehand|prior|earlier|but first|after(?! (?:that|this|it|each|every)\b))\b")
 _SHAPES = {"square": 4, "box": 4, "triangle": 3, "pentagon": 5, "hexagon": 6, "octagon": 8}
 _R = math.sqrt(0.5)
 # A direction word -> its frame and unit vector: "world" in NED (x north, y east, z down), "body" in
@@ -436,6 +474,8 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
             findings.append(Finding("shape", f"the instruction asks for a {shape} with {side:g} m sides, but the "
                                              f"plan has {flown} move{'s' if flown != 1 else ''} of {side:g} m, "
                                              f"fewer than its {legs} sides of that length"))
+
+    findings += _course_findings(text, moves, shapes)
 
     # One shape, flown once, nose (or tail) first, and no distance stated but its sides and climbs or
     # descents: each leg is flown at its bearing (or the reverse).
@@ -867,6 +907,83 @@ def _shapes(text: str) -> list[tuple[float, int, str]]:
         a, b = (float(x) for x in match.groups() if x is not None)
         found += [(a, 4, "rectangle")] if a == b else [(a, 2, "rectangle"), (b, 2, "rectangle")]
     return sorted(set(found))
+
+
+def _course_findings(text: str, moves: list[_Motion], shapes: list[tuple[float, int, str]]) -> list[Finding]:
+    """Squares of one side whose legs the text gives in world terms, a list of compass legs ("north,
+    east, south, west"; eight of them for two squares) or a first leg and a way round ("clockwise
+    from north", "starting east and turning left"): the plan flies each square's legs, one side
+    long and at their bearings, in the text's order, other moves allowed between them; two collinear
+    legs in a row may be one move (a figure-8's middle)."""
+    sides = {side for side, _, _ in shapes} | {float(next(g for g in m.groups() if g)) for m in _SQUARE_SIDE.finditer(text)}
+    if not _SQUARE_WORD.search(text) or {name for _, _, name in shapes} - {"square", "box"} or len(sides) != 1 \
+            or _OTHER_SHAPE.search(text) \
+            or "vertical plane" in text or _COURSE_REORDERED.search(text):
+        return []
+    side = sides.pop()
+    courses = _courses(text)
+    legs = [bearing for course in courses for bearing in course]
+    if not legs or len(legs) > 16:
+        return []
+    at = 0
+    for m in moves:
+        if at == len(legs):
+            break
+        dx, dy = m.delta[:2]
+        if abs(wrap_delta(math.degrees(math.atan2(dy, dx)) - legs[at])) > FACING_TOLERANCE_DEG:
+            continue
+        if _close(side, math.hypot(dx, dy)):
+            at += 1
+        elif _close(2 * side, math.hypot(dx, dy)) and at + 1 < len(legs) and abs(wrap_delta(legs[at + 1] - legs[at])) < 1:
+            at += 2
+    if at == len(legs):
+        return []
+    said = "; then ".join(", ".join(_BEARING_NAME[b] for b in course) for course in courses)
+    return [Finding("shape", f"the instruction gives the legs of the {side:g} m square{'s' if len(courses) > 1 else ''} as "
+                             f"{said}, but the plan does not fly those legs in that order (leg {at + 1} is missing)")]
+
+
+def _courses(text: str) -> list[list[float]]:
+    """The leg bearings of each square whose way round the text states in world terms, in text order."""
+    found: list[tuple[int, list[float]]] = []
+    runs: list[list[re.Match]] = []
+    for chain in _COMPASS_CHAIN.finditer(text):
+        if runs and _LEG_LIST_GAP.fullmatch(text[runs[-1][-1].end():chain.start()]):
+            runs[-1].append(chain)
+        else:
+            runs.append([chain])
+    masked = text
+    for run in runs:
+        points = [bearing for chain in run for bearing in _chain_bearings(chain.group(0))]
+        start, end = run[0].start(), run[-1].end()
+        before = text[max(start - 20, 0):start]
+        if len(points) in (4, 8) and None not in points and not _NOT_LEGS.search(before) \
+                and not _DISTANCE_BEFORE.search(before) and not _NOT_LEGS_AFTER.match(text[end:]):
+            found += [(start + k, points[k:k + 4]) for k in range(0, len(points), 4)]
+            masked = masked[:start] + "#" * (end - start) + masked[end:]
+    for part in re.finditer(r"(?:(?!\bthen\b)[^.;!?]|\.(?=\d))+", masked):  # sentences and "then" clauses
+        position, segment = part.start(), part.group(0)
+        if "#" in segment:
+            continue  # the square is listed leg by leg: that list says it
+        firsts = [(m.start(), _COMPASS[next(g for g in m.groups() if g)]) for m in _FIRST_LEG.finditer(segment)]
+        senses: list[tuple[int, int]] = []
+        for m in _SQUARE_SENSE.finditer(segment):
+            sign = 1 if next(g for g in m.groups() if g) in ("clockwise", "cw", "right") else -1
+            if not (senses and senses[-1][1] == sign and not any(senses[-1][0] < f <= m.start() for f, _ in firsts)):
+                senses.append((m.start(), sign))
+        if firsts and len(firsts) == len(senses):
+            for (where, first), (_, sign) in zip(firsts, senses):
+                found.append((position + where, [(first + sign * 90.0 * k) % 360.0 for k in range(4)]))
+    return [course for _, course in sorted(found)]
+
+
+def _chain_bearings(chain: str) -> list[float | None]:
+    """"north-east" is one bearing, "north-east-south-west" and "north" cardinal points; "north-south"
+    and "east-west" are axes, not legs (None)."""
+    parts = chain.split("-")
+    if len(parts) == 2:
+        return [_COMPASS[chain]] if chain in _COMPASS else [None]
+    return [_COMPASS[part] for part in parts]
 
 
 def _sized_shape(text: str, shapes: list[tuple[float, int, str]]) -> bool:

@@ -305,7 +305,7 @@ _FILLER = {
     "exact", "very", "original", "initial", "same", "position", "spot", "place", "location", "pose", "mark",
     "origin", "beginning", "home", "base", "its", "our", "gonna", "well", "great", "good", "nice", "simply",
     "directly", "safely", "you're", "till", "reads", "throughout", "followed", "afterwards", "by", "rover's",
-    "robot's", "beeline",
+    "robot's", "beeline", "gone", "went", "driven", "moved", "travelled", "traveled", "you've", "have", "has",
 }
 # Of the filler, words that mean something only in a clause that says it: a clause with one of these
 # and nothing read from it is not read ("back" alone, "turn" alone, "face" alone).
@@ -546,6 +546,7 @@ def _rover_normalize(instruction: str) -> str:
     t = re.sub(r"\ba (?:metre|meter)\b", "1 m", t)
     t = re.sub(r"\b(?:metres|meters|metre|meter)\b", "m", t)
     t = re.sub(r"\bninety\b", "90", t)
+    t = re.sub(r"\bonce (?=(?:you|it|we|the rover)\b)", "after ", t)  # "turn once you've gone 2 m west"
     return re.sub(r"\s+", " ", t).strip()
 
 

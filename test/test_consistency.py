@@ -27,6 +27,10 @@ _NOSE_FIRST_SQUARE_5 = "aw.fly_to([5, 0, -10])\naw.set_yaw(90)\naw.fly_to([5, 5,
                        "aw.fly_to([0, 5, -10])\naw.set_yaw(270)\naw.fly_to([0, 0, -10])"
 _TAIL_FIRST_SQUARE_5 = "aw.set_yaw(180)\naw.fly_to([5, 0, -10])\naw.set_yaw(270)\naw.fly_to([5, 5, -10])\n" \
                        "aw.set_yaw(0)\naw.fly_to([0, 5, -10])\naw.set_yaw(90)\naw.fly_to([0, 0, -10])"
+# a figure-8 of 5 m squares through the start, clockwise from north and then counter-clockwise from
+# west, its two westward legs flown as one 10 m move
+_FIGURE_8_5 = "aw.fly_to([5, 0, -10])\naw.fly_to([5, 5, -10])\naw.fly_to([0, 5, -10])\naw.fly_to([0, -5, -10])\n" \
+              "aw.fly_to([-5, -5, -10])\naw.fly_to([-5, 0, -10])\naw.fly_to([0, 0, -10])"
 
 
 def plan_of(source):
@@ -235,6 +239,14 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
      _SQUARE_5 + "\naw.fly_to([0, 0, -13])", "shape"),
     ("Fly a 4 m by 2 m rectangle in the vertical plane: 2 m up, 4 m forward, 2 m down, 4 m back.",
      "aw.fly_to([0, 0, -14])\naw.fly_to([2, 0, -14])\naw.fly_to([2, 0, -10])\naw.fly_to([0, 0, -10])", "direction"),
+    # a square's legs in world terms: a list of compass legs, or a first leg and a way round
+    ("Fly a 5 m square counter-clockwise from north, heading held.", _SQUARE_5, "shape"),
+    ("Box of 5 m sides, legs north, west, south, east, nose held north.", _SQUARE_5, "shape"),
+    ("Square, 5 m sides, starting east and turning right, heading held.", _SQUARE_5, "shape"),
+    ("Figure-8 of two 5 m squares, heading held: the first clockwise from north, then counter-clockwise from west.",
+     _SQUARE_5 + "\n" + _SQUARE_5, "shape"),
+    ("Fly a 5 m square north, east, south, west, then the same square west, south, east, north. Heading held.",
+     _SQUARE_5 + "\naw.fly_to([0, 0, -10])", "shape"),
 ])
 def test_specific_faults_are_caught(instruction, program, kind):
     findings = check(instruction, plan_of(program))
@@ -343,9 +355,51 @@ def test_specific_faults_are_caught(instruction, program, kind):
      _SQUARE_5 + "\naw.fly_to([0, 0, -13])\n" + _SQUARE_5.replace("-10", "-13")),
     ("Fly a 4 m by 2 m rectangle in the vertical plane: 2 m up, 4 m forward, 2 m down, 4 m back.",
      "aw.fly_to([0, 0, -12])\naw.fly_to([4, 0, -12])\naw.fly_to([4, 0, -10])\naw.fly_to([0, 0, -10])"),
+    ("Figure-8 of two 5 m squares, heading held: the first clockwise from north, then counter-clockwise from west.",
+     _FIGURE_8_5),
+    ("Fly a figure eight of 5 m squares, north, east, south, west, then west, south, east, north, heading held.",
+     _FIGURE_8_5),
+    ("Square, 5 m sides, first leg north, turning right at the corners, nose first.", _NOSE_FIRST_SQUARE_5),
+    # compass points to look at are not legs; squares of two sizes: which leg is whose is not read
+    ("Look north, east, south, west, then fly a 5 m square clockwise from north with the heading held.",
+     "aw.set_yaw(90)\naw.set_yaw(180)\naw.set_yaw(270)\naw.set_yaw(0)\n" + _SQUARE_5),
+    ("Fly a 5 m square and then a 2 m square, both clockwise from north, heading held.",
+     _SQUARE_5 + "\naw.fly_to([0, 2, -10])\naw.fly_to([2, 2, -10])\naw.fly_to([2, 0, -10])\naw.fly_to([0, 0, -10])"),
 ])
 def test_the_right_plan_has_no_finding(instruction, program):
     assert check(instruction, plan_of(program)) == []
+
+
+_N, _E, _S, _W = [5, 0, 0, 0], [0, 5, 0, 0], [-5, 0, 0, 0], [0, -5, 0, 0]
+
+
+@pytest.mark.parametrize("instruction, actions", [
+    # a review's false alarms of the square-legs rule: axes, corners, things named by compass points,
+    # moves of another length, a turn or a first move that is not the square's, an order word
+    ("Fly a 5 m box aligned north-south and east-west, clockwise from north.", [_N, _E, _S, _W]),
+    ("Fly a 5 m square clockwise from the south-west corner.", [_N, _E, _S, _W]),
+    ("Fly a 5 m square around the mast, filming its north, east, south and west faces in turn.", [_E, _S, _W, _N]),
+    ("Fly a 5 m box counter-clockwise from north and photograph the north, east, south and west faces.",
+     [_N, _W, _S, _E]),
+    ("Fly a 5 m square counter-clockwise from east and aim the camera north, east, south, west at each corner.",
+     [_E, _N, _W, _S]),
+    ("Nudge 1 m north, east, south and west to test the controls, then fly a 5 m box clockwise from north.",
+     [[1, 0, 0, 0], [0, 1, 0, 0], [-1, 0, 0, 0], [0, -1, 0, 0], _N, _E, _S, _W]),
+    ("Turn right 90 deg and fly a 5 m square starting north, heading held.", [[0, 0, 0, 90], _N, _W, _S, _E]),
+    ("Start by flying north 10 m and fly a 5 m box counter-clockwise.", [[10, 0, 0, 0], _W, _S, _E, _N]),
+    ("Fly a 5 m square clockwise, starting north of the pad.", [_E, _S, _W, _N]),
+    ("Fly a 5 m square clockwise from east, but first fly one counter-clockwise from north.",
+     [_N, _W, _S, _E, _E, _S, _W, _N]),
+    ("Fly a 5 m square centred on the start, visiting the north-east, south-east, south-west and north-west "
+     "corners.", [[2.5, 2.5, 0, 0], _S, _W, _N, _E]),
+])
+def test_square_legs_are_read_only_where_they_are_the_squares(instruction, actions):
+    assert check_actions(instruction, actions) == []
+
+
+def test_two_squares_with_the_same_way_round_are_two_courses():
+    assert check_actions("Fly one 5 m square clockwise from north and one clockwise from south, heading held.",
+                         [_N, _E, _S, _W] * 2)[0].kind == "shape"
 
 
 @pytest.mark.parametrize("instruction", [

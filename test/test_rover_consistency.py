@@ -158,6 +158,7 @@ CORRECT = [
      "for i in range(2):\n    gv.move(2, 0)\n    gv.turn(120)"),
     ("Drive a 2 m square, turning left at each corner, and face north at the end.",
      "for i in range(4):\n    gv.move(2, 0)\n    gv.turn(90)\ngv.turn_to(90)"),
+    ("Turn left 45 degrees once you've gone 2 m west.", "x, y, yaw = gv.get_pose()\ngv.move_to(x - 2, y)\ngv.turn(45)"),
 ]
 
 # Correct programs for instructions with parts the check leaves unread, on purpose: no finding, and
@@ -232,6 +233,7 @@ FAULTS = [
      "for i in range(6):\n    gv.move(1, 0)\n    gv.turn(60)", "steps"),
     ("Triangle, 2 m sides, left turns, nose leading.",  # a look aside and back that nobody asked for
      "for i in range(3):\n    gv.move(2, 0)\n    gv.turn(90)\n    gv.turn(-90)\n    gv.turn(120)", "steps"),
+    ("Turn left 45 degrees once you've gone 2 m west.", "for i in range(2):\n    gv.turn(45)", "distance"),
 ]
 
 
