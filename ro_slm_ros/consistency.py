@@ -28,6 +28,8 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
 * repetitions: "three times", "twice", "twice more", "again", "repeat", "five 2-metre climbs";
 * the number of steps, in instructions that have no shape, repetition or return in them;
 * returns to the start: "return to the start point", "come home", "back to where you started";
+  and retraces: "undo those three moves", "reverse all three moves", "by reversing those moves",
+  "fly back along those two horizontal legs", "the same route in reverse";
 * directions of stated distances, in a step with one distance and one direction word ("8 m west",
   "climb 4 m", "strafe right 5 m", "a 5 m sidestep right", a bare "back 3 m") and nothing that bends
   it (a shape, a slope, a turn, a diagonal);
@@ -48,12 +50,13 @@ nose first each at its leg's bearing, tail first at the reverse; each square's l
 bearings it reads, a side long at those bearings, in the text's order with other moves allowed
 between them (two collinear legs in a row may be one move); one move whose parts along
 distinct axes are the joint distances; as many moves or turns of that size as the count; a pose
-back over the start after the plan has left it; a move whose component along the stated direction
-is that distance (a compass point or up/down along the world axis; forward, backward, left, right
-along the body axis of the heading before the move, or along the world axis too where the sentence
-names the world frame); for two ordered clauses, a move, turn, or arrival at a heading or height of
-the earlier clause no later than the last of the later one's (so a plan that flies the later clause
-first, and only then the earlier one, is a finding).
+back over the start after the plan has left it; for a retrace, the moves stated before it (the last
+as many as it says, or all) flown back right after them, each reversed, newest first; a move whose
+component along the stated direction is that distance (a compass point or up/down along the world
+axis; forward, backward, left, right along the body axis of the heading before the move, or along
+the world axis too where the sentence names the world frame); for two ordered clauses, a move,
+turn, or arrival at a heading or height of the earlier clause no later than the last of the later
+one's (so a plan that flies the later clause first, and only then the earlier one, is a finding).
 
 Outside shapes named with a size, curves ("radius", "loop", "orbit", "arc") and reordered text
 ("before", "after", "first"), a distance stated twice needs two moves (or one of twice the length),
@@ -120,6 +123,13 @@ _NOT_A_HEIGHT = r"(?!\s*(?:/|per\b|below\b|more\b|higher\b|lower\b))"
 _TURN_VERB = r"\b(?:turn|turns|turning|rotate|rotates|rotating|yaw|yaws|yawing|pan|swing|sweep|spin)\b"
 _DIRECTION = (r"\b(?:forward|forwards|ahead|back|backward|backwards|up|down|left|right|north|south|east|"
               r"west|climb|rise|descend|drop|advance|sink|lower)")
+# "undo those three moves in reverse order", "reverse all three moves, last one first", "come back to
+# the start by reversing those moves", "fly back along those two horizontal legs in reverse order",
+# "the same route in reverse": the last moves (that many, or every one stated before) flown back.
+_RETRACE = re.compile(r"\b(?:undo|undoing|reverse|reversing|retrace|retracing|back along)\s+(?:all\s+)?(?:of\s+)?"
+                      r"(?:(?:those|these|the|your|its|my)\s+)?(?:last\s+)?(?:(?P<n>\d+)\s+)?(?P<horizontal>horizontal\s+)?"
+                      r"(?:moves|legs|steps)\b"
+                      r"|\b(?:the )?same (?:route|path|way)(?: back)? in reverse\b")
 # A square's course: a list of compass legs, or a first leg and a way round.
 _COMPASS_CHAIN = re.compile(r"\b(?:north|south|east|west)(?:-(?:north|south|east|west))*\b")
 _LEG_LIST_GAP = re.compile(r"[\s,()]*(?:(?:legs?|sides?|first|and|then)[\s,()]*)*")
@@ -476,6 +486,7 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
                                              f"fewer than its {legs} sides of that length"))
 
     findings += _course_findings(text, moves, shapes)
+    findings += _retrace_findings(text, moves)
 
     # One shape, flown once, nose (or tail) first, and no distance stated but its sides and climbs or
     # descents: each leg is flown at its bearing (or the reverse).
@@ -907,6 +918,43 @@ def _shapes(text: str) -> list[tuple[float, int, str]]:
         a, b = (float(x) for x in match.groups() if x is not None)
         found += [(a, 4, "rectangle")] if a == b else [(a, 2, "rectangle"), (b, 2, "rectangle")]
     return sorted(set(found))
+
+
+def _retrace_findings(text: str, moves: list[_Motion]) -> list[Finding]:
+    """A stated retrace: the plan flies the last moves stated before it back, newest first, each the
+    reverse of its move (horizontal ones only where it says "horizontal legs"). Where the number is
+    not said it is every distance stated before, read only where no step before it has a turn, a
+    heading, a height, a slope, a number it cannot read, a joint phrase or a word that lets a move
+    span two axes."""
+    match = _RETRACE.search(text)
+    if match is None:
+        return []
+    # the clauses before the retrace's own ("..., then come back to the start by reversing those moves")
+    earlier = text[:max((m.start() for m in re.finditer(r"[,;:.!?]|\bthen\b", text[:match.start()])), default=0)]
+    before = [_read_step(step) for sentence in _sentences(earlier) for step in _steps(sentence)]
+    stated = sum(len(said.distances) + len(said.bare) for said in before)
+    if any(said.turns or said.headings or said.heights or said.slopes or said.unread_numbers or said.unread_angles
+           for said in before) or _JOINT.search(earlier):
+        return []
+    if not match["n"] and _SPANNING.search(earlier):
+        return []  # "one straight move of 8 m back and 6 m left": how many moves is not said
+    count = int(match["n"]) if match["n"] else stated
+    if not 1 <= count <= min(stated, 8):
+        return []
+    flown = [m for m in moves if m.counted and (not match["horizontal"] or abs(m.delta[2]) <= DISTANCE_TOLERANCE_M)]
+    for at in range(count, len(flown) - count + 1):
+        if all(_reverses(flown[at + k], flown[at - 1 - k]) for k in range(count)):
+            return []
+    legs = f"{count} {'horizontal ' if match['horizontal'] else ''}move{'s' if count > 1 else ''}"
+    return [Finding("return", f"the instruction says to fly the last {legs} back in reverse ('{match.group(0)}'), "
+                              f"but the plan never flies {'them' if count > 1 else 'it'} back, newest first")]
+
+
+def _reverses(back: _Motion, out: _Motion) -> bool:
+    """Whether ``back`` undoes ``out``: the same world offset the other way."""
+    length = math.hypot(*out.delta[:3])
+    return math.dist(back.delta[:3], [-v for v in out.delta[:3]]) <= max(DISTANCE_TOLERANCE_M,
+                                                                           DISTANCE_TOLERANCE_FRACTION * length)
 
 
 def _course_findings(text: str, moves: list[_Motion], shapes: list[tuple[float, int, str]]) -> list[Finding]:

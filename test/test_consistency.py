@@ -239,6 +239,11 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
      _SQUARE_5 + "\naw.fly_to([0, 0, -13])", "shape"),
     ("Fly a 4 m by 2 m rectangle in the vertical plane: 2 m up, 4 m forward, 2 m down, 4 m back.",
      "aw.fly_to([0, 0, -14])\naw.fly_to([2, 0, -14])\naw.fly_to([2, 0, -10])\naw.fly_to([0, 0, -10])", "direction"),
+    # a retrace: the last moves flown back, newest first
+    ("Up 4, north 5, east 5. Now undo those three moves in reverse order.",
+     "aw.fly_to([0, 0, -14])\naw.fly_to([5, 0, -14])\naw.fly_to([5, 5, -14])\naw.fly_to([5, 0, -14])", "return"),
+    ("Go right 3, forward 6, then come back to the start by reversing those moves.",
+     "aw.fly_to([0, 3, -10])\naw.fly_to([6, 3, -10])\naw.fly_to([0, 0, -10])", "return"),
     # a square's legs in world terms: a list of compass legs, or a first leg and a way round
     ("Fly a 5 m square counter-clockwise from north, heading held.", _SQUARE_5, "shape"),
     ("Box of 5 m sides, legs north, west, south, east, nose held north.", _SQUARE_5, "shape"),
@@ -360,6 +365,12 @@ def test_specific_faults_are_caught(instruction, program, kind):
     ("Fly a figure eight of 5 m squares, north, east, south, west, then west, south, east, north, heading held.",
      _FIGURE_8_5),
     ("Square, 5 m sides, first leg north, turning right at the corners, nose first.", _NOSE_FIRST_SQUARE_5),
+    ("Up 4, north 5, east 5. Now undo those three moves in reverse order.",
+     "aw.fly_to([0, 0, -14])\naw.fly_to([5, 0, -14])\naw.fly_to([5, 5, -14])\naw.fly_to([5, 0, -14])\n"
+     "aw.fly_to([0, 0, -14])\naw.fly_to([0, 0, -10])"),
+    ("Climb 6 m, fly 15 m north, then 8 m west, then fly back along those two horizontal legs in reverse order "
+     "and descend 6 m.", "aw.fly_to([0, 0, -16])\naw.fly_to([15, 0, -16])\naw.fly_to([15, -8, -16])\n"
+                         "aw.fly_to([15, 0, -16])\naw.fly_to([0, 0, -16])\naw.fly_to([0, 0, -10])"),
     # compass points to look at are not legs; squares of two sizes: which leg is whose is not read
     ("Look north, east, south, west, then fly a 5 m square clockwise from north with the heading held.",
      "aw.set_yaw(90)\naw.set_yaw(180)\naw.set_yaw(270)\naw.set_yaw(0)\n" + _SQUARE_5),
