@@ -10,7 +10,9 @@ No model is involved. ``check(instruction, plan)`` reads these statements from t
   clockwise, left or anticlockwise), bar a half turn and a heading ("turn left onto 270");
 * slopes: "30 degrees below the horizontal", "an angle of 30 degrees from the horizontal axis";
 * absolute headings: "face east", "the nose points south-west", "heading 090", "bearing 300";
-  and facing back: "point your nose back toward where you came from", "face the way you came";
+  facing back: "point your nose back toward where you came from", "face the way you came"; and
+  coming back to the first heading: "turn back to your original heading", "the heading you started
+  with";
 * absolute heights: "climb to 15 m", "bring it down to 4 m", "level off at 20 m", "an altitude of
   6 m", "altitude to 12 m", "18 m altitude", "until you are 12 m up", and in the terse register
   "climb to 18";
@@ -44,7 +46,8 @@ It finds a statement accounted for when the plan has, respectively: a move whose
 length, or world or body component is that distance (a bare number may also be a turn); a turn of
 that size either way, and to the stated side where one is; a move at that slope; a pose at that
 heading or height (the start counts), and for facing back, a heading after some horizontal move
-back along it or toward the start; as many moves of the side's length as the shape has legs, times
+back along it or toward the start; for the first heading, a pose at it again after the plan first
+turns away from it; as many moves of the side's length as the shape has legs, times
 its laps (where it is flown more than once, a move of two sides counts twice: a figure-8's middle),
 nose first each at its leg's bearing, tail first at the reverse; each square's legs whose
 bearings it reads, a side long at those bearings, in the text's order with other moves allowed
@@ -130,6 +133,12 @@ _RETRACE = re.compile(r"\b(?:undo|undoing|reverse|reversing|retrace|retracing|ba
                       r"(?:(?:those|these|the|your|its|my)\s+)?(?:last\s+)?(?:(?P<n>\d+)\s+)?(?P<horizontal>horizontal\s+)?"
                       r"(?:moves|legs|steps)\b"
                       r"|\b(?:the )?same (?:route|path|way)(?: back)? in reverse\b")
+# "turn back to your original heading", "face your original direction", "swing back to the heading
+# you started with", "end facing the way you started"; not "the opposite direction along the original
+# heading".
+_ORIGINAL_HEADING = re.compile(r"\b(?:to|face|facing|faces)\s+(?:your|the|its)\s+(?:original|initial|starting)\s+"
+                               r"(?:heading|direction|orientation|yaw)\b|\bthe heading you started with\b"
+                               r"|\bfacing the way you started\b")
 # A square's course: a list of compass legs, or a first leg and a way round.
 _COMPASS_CHAIN = re.compile(r"\b(?:north|south|east|west)(?:-(?:north|south|east|west))*\b")
 _LEG_LIST_GAP = re.compile(r"[\s,()]*(?:(?:legs?|sides?|first|and|then)[\s,()]*)*")
@@ -487,6 +496,12 @@ def _findings(instruction: str, motions: list[_Motion], poses: list[Pose]) -> li
 
     findings += _course_findings(text, moves, shapes)
     findings += _retrace_findings(text, moves)
+    if _ORIGINAL_HEADING.search(text) and not re.search(r"\bopposite\b", text):
+        turned = [i for i, p in enumerate(poses) if not _at_heading(p, poses[0][3])]
+        if turned and not any(_at_heading(p, poses[0][3]) for p in poses[turned[0]:]):
+            findings.append(Finding("heading", f"the instruction says to come back to the heading it started at "
+                                               f"({poses[0][3] % 360:.0f} degrees), but after turning away the plan "
+                                               f"never faces it again (it ends at {poses[-1][3] % 360:.0f} degrees)"))
 
     # One shape, flown once, nose (or tail) first, and no distance stated but its sides and climbs or
     # descents: each leg is flown at its bearing (or the reverse).

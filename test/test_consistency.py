@@ -239,6 +239,8 @@ def test_every_dropped_step_and_wrong_distance_is_caught_on_the_basic_suites(cat
      _SQUARE_5 + "\naw.fly_to([0, 0, -13])", "shape"),
     ("Fly a 4 m by 2 m rectangle in the vertical plane: 2 m up, 4 m forward, 2 m down, 4 m back.",
      "aw.fly_to([0, 0, -14])\naw.fly_to([2, 0, -14])\naw.fly_to([2, 0, -10])\naw.fly_to([0, 0, -10])", "direction"),
+    ("Rotate 90 left, fly forward 7 m, then come back to the start point and face your original direction.",
+     "aw.set_yaw(270)\naw.move(7, 0, 0)\naw.fly_to([0, 0, -10])\naw.set_yaw(180)", "heading"),
     # a retrace: the last moves flown back, newest first
     ("Up 4, north 5, east 5. Now undo those three moves in reverse order.",
      "aw.fly_to([0, 0, -14])\naw.fly_to([5, 0, -14])\naw.fly_to([5, 5, -14])\naw.fly_to([5, 0, -14])", "return"),
@@ -371,6 +373,10 @@ def test_specific_faults_are_caught(instruction, program, kind):
     ("Climb 6 m, fly 15 m north, then 8 m west, then fly back along those two horizontal legs in reverse order "
      "and descend 6 m.", "aw.fly_to([0, 0, -16])\naw.fly_to([15, 0, -16])\naw.fly_to([15, -8, -16])\n"
                          "aw.fly_to([15, 0, -16])\naw.fly_to([0, 0, -16])\naw.fly_to([0, 0, -10])"),
+    ("Turn right 90, fly forward 10 m, and then swing back to the heading you started with.",
+     "aw.set_yaw(90)\naw.move(10, 0, 0)\naw.set_yaw(0)"),
+    ("Fly 10 m north, then turn 180 degrees to face the opposite direction along the original heading.",
+     "aw.fly_to([10, 0, -10])\naw.set_yaw(180)"),
     # compass points to look at are not legs; squares of two sizes: which leg is whose is not read
     ("Look north, east, south, west, then fly a 5 m square clockwise from north with the heading held.",
      "aw.set_yaw(90)\naw.set_yaw(180)\naw.set_yaw(270)\naw.set_yaw(0)\n" + _SQUARE_5),
